@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+# C is listed because VTK's CMake config (render/, later) pulls in MPI::MPI_C.
+project(heapflow VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(HEAPFLOW_WERROR "Treat warnings as errors" OFF)
+option(HEAPFLOW_TESTS "Build the tests" ON)
+option(HEAPFLOW_BENCH "Build the benchmarks" ON)
+set(HEAPFLOW_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+
+add_compile_options(-Wall -Wextra)
+# GCC 12 reports false -Wrestrict errors inside libstdc++'s std::string at -O3
+# (GCC bug 105329, fixed in GCC 13).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+if(HEAPFLOW_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(HEAPFLOW_SANITIZE)
+  add_compile_options(-fsanitize=${HEAPFLOW_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${HEAPFLOW_SANITIZE})
+endif()
+# Bit-for-bit results: no fused multiply-add contraction that could differ between
+# code paths, and no fast-math reassociation.
+add_compile_options(-ffp-contract=off)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+
+add_subdirectory(src)
+
+if(HEAPFLOW_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(HEAPFLOW_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,41 @@
+# One static library per module; target_link_libraries encodes the design's
+# dependency direction (ARCHITECTURE.md), so an include against it fails to build.
+function(heapflow_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PUBLIC_LIBS" ${ARGN})
+  add_library(hf_${name} STATIC ${M_SOURCES})
+  target_include_directories(hf_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(hf_${name} PUBLIC ${M_DEPS} ${M_PUBLIC_LIBS})
+endfunction()
+
+heapflow_module(core
+  SOURCES core/ParticleStore.cpp core/Sha256.cpp core/Log.cpp
+  PUBLIC_LIBS Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX OpenSSL::Crypto)
+heapflow_module(neighbor
+  SOURCES neighbor/CellGrid.cpp neighbor/NeighborList.cpp
+  DEPS hf_core)
+heapflow_module(contact
+  SOURCES contact/Restitution.cpp contact/Registry.cpp contact/RegistryNoTangential.cpp
+          contact/RegistryCoulombViscous.cpp contact/RegistryCundallStrack.cpp
+  DEPS hf_neighbor)
+heapflow_module(boundary
+  SOURCES boundary/Walls.cpp
+  DEPS hf_contact)
+heapflow_module(integrate
+  SOURCES integrate/VelocityVerlet.cpp integrate/TimeStep.cpp
+  DEPS hf_boundary)
+heapflow_module(sim
+  SOURCES sim/Simulation.cpp
+  DEPS hf_integrate)
+heapflow_module(scene
+  SOURCES scene/SceneLoader.cpp scene/TomlReader.cpp scene/Build.cpp scene/Overrides.cpp
+  DEPS hf_sim
+  PUBLIC_LIBS tomlplusplus::tomlplusplus)
+heapflow_module(observe
+  SOURCES observe/CollisionObserver.cpp observe/SpeedRatioObserver.cpp observe/SettleObserver.cpp
+  DEPS hf_sim)
+
+add_library(hf_app STATIC app/RunCommand.cpp app/ObserverFactory.cpp
+                          app/Summary.cpp app/Progress.cpp)
+target_link_libraries(hf_app PUBLIC hf_scene hf_observe CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(heapflow app/main.cpp)
+target_link_libraries(heapflow PRIVATE hf_app)

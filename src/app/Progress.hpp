@@ -1,0 +1,24 @@
+#pragma once
+#include <chrono>
+#include <cstdint>
+
+namespace hf {
+
+// One progress line on stderr: simulated time, steps/s, ETA. Rewritten in
+// place on a terminal; elsewhere (CI logs) a new line every 10 % of the run.
+class Progress {
+public:
+  Progress(std::int64_t total_steps, double dt, bool enabled);
+  void update(std::int64_t done);
+  void finish(std::int64_t done);
+
+private:
+  void print(std::int64_t done, bool final_line);
+  std::int64_t m_total;
+  double m_dt;
+  bool m_enabled, m_tty;
+  std::chrono::steady_clock::time_point m_start, m_last;
+  int m_last_decile = 0;
+};
+
+} // namespace hf

@@ -1,0 +1,151 @@
+#include "app/RunCommand.hpp"
+
+#include "app/ObserverFactory.hpp"
+#include "app/Progress.hpp"
+#include "app/Summary.hpp"
+#include "core/Error.hpp"
+#include "scene/Build.hpp"
+
+#include <fmt/core.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+namespace hf {
+
+nlohmann::json run_scene(const RunOptions& o) {
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  const SceneSpec spec = load_scene(o.scene, o.sets);
+  BuiltScene built = build(spec);
+  Simulation& sim = *built.sim;
+  const std::int64_t total = o.steps > 0 ? o.steps : built.derived.steps;
+  if (!o.out.empty()) std::filesystem::create_directories(o.out);
+
+  auto observers = make_observers(spec.observe);
+  for (auto& ob : observers) ob->observe(sim);
+  std::vector<std::int64_t> next_due;
+  for (auto& ob : observers) next_due.push_back(std::min(ob->interval(), total));
+
+  Progress progress(total, sim.dt(), o.progress);
+  const auto start = std::chrono::steady_clock::now();
+  std::int64_t done = 0;
+  constexpr std::int64_t progress_chunk = 500;
+  while (done < total) {
+    std::int64_t until = std::min(total, done + progress_chunk);
+    for (auto d : next_due) until = std::min(until, std::max(d, done + 1));
+    sim.step(until - done);
+    done = until;
+    for (std::size_t k = 0; k < observers.size(); ++k)
+      if (done >= next_due[k]) {
+        observers[k]->observe(sim);
+        next_due[k] = std::min(total, done + observers[k]->interval());
+        if (next_due[k] <= done) next_due[k] = total + 1;
+      }
+    progress.update(done);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.finish(done);
+
+  nlohmann::json observables = nlohmann::json::object();
+  Results results;
+  for (auto& ob : observers) ob->results(sim, results);
+  for (const auto& [k, v] : results) observables[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+
+  nlohmann::json j;
+  j["scene"] = spec.name;
+  j["scene_file"] = spec.file;
+  j["overrides"] = o.sets;
+  j["particles"] = sim.particles().size();
+  j["steps"] = done;
+  j["dt_s"] = sim.dt();
+  j["t_c_s"] = built.derived.t_c;
+  j["simulated_time_s"] = sim.time();
+  j["wall_seconds"] = wall;
+  j["particle_steps_per_second"] =
+      wall > 0 ? static_cast<double>(sim.particles().size()) * static_cast<double>(done) / wall : 0.0;
+  j["threads"] = omp_get_max_threads();
+  j["neighbor_rebuilds"] = sim.rebuild_count();
+  j["contact_law"] = sim.contact().law_name();
+  j["memory_bytes"] = sim.memory_bytes();
+  j["state_sha256"] = sim.state_sha256();
+  j["observables"] = observables;
+  if (!o.out.empty()) write_json_atomically(o.out + "/summary.json", j);
+  return j;
+}
+
+nlohmann::json scene_info(const std::string& scene, const std::vector<std::string>& sets) {
+  const SceneSpec spec = load_scene(scene, sets);
+  const BuiltScene built = build(spec);
+  const DerivedQuantities& d = built.derived;
+  nlohmann::json j;
+  j["scene"] = spec.name;
+  j["particles"] = d.particles;
+  j["frozen"] = d.frozen;
+  j["radius_min_m"] = d.r_min;
+  j["radius_max_m"] = d.r_max;
+  j["walls"] = spec.walls.size();
+  j["contact_law"] = built.sim->contact().law_name();
+  j["k_n_n_per_m"] = spec.contact.k_n;
+  if (spec.contact.restitution) {
+    j["restitution"] = *spec.contact.restitution;
+    j["damping_ratio"] = d.zeta;
+  } else {
+    j["gamma_n_per_s"] = d.gamma_n;
+  }
+  j["m_eff_pair_min_kg"] = d.m_eff_pair_min;
+  j["m_eff_wall_min_kg"] = d.m_eff_wall_min;
+  j["stiffest_contact"] = {{"m_eff_kg", d.m_eff_stiffest}, {"gamma_n_kg_per_s", d.c_n_stiffest},
+                           {"t_c_s", d.t_c}};
+  j["t_c_s"] = d.t_c;
+  j["dt_s"] = d.dt;
+  j["steps_per_collision"] = d.t_c / d.dt;
+  j["steps"] = d.steps;
+  j["simulated_time_s"] = static_cast<double>(d.steps) * d.dt;
+  j["skin_m"] = d.skin;
+  j["history_doubles_per_contact"] = built.sim->contact().history_per_contact();
+  j["passes"] = built.sim->passes();
+  std::vector<std::string> obs;
+  if (spec.observe.pair_collision) obs.push_back("pair_collision");
+  if (spec.observe.wall_collision) obs.push_back("wall_collision");
+  if (spec.observe.speed_ratio) obs.push_back("speed_ratio");
+  if (spec.observe.settle_box) obs.push_back("settle");
+  j["observers"] = obs;
+  return j;
+}
+
+std::string format_info(const nlohmann::json& j) {
+  std::string out = fmt::format("scene {}: {} particles ({} frozen), radii {:.4g} to {:.4g} m, {} walls\n",
+                                j["scene"].get<std::string>(), j["particles"].get<std::size_t>(),
+                                j["frozen"].get<std::size_t>(), j["radius_min_m"].get<double>(),
+                                j["radius_max_m"].get<double>(), j["walls"].get<std::size_t>());
+  out += fmt::format("contact law: {}; k_n = {:.6g} N/m", j["contact_law"].get<std::string>(),
+                     j["k_n_n_per_m"].get<double>());
+  if (j.contains("restitution"))
+    out += fmt::format(", e = {:.6g} -> damping ratio {:.6g}\n", j["restitution"].get<double>(),
+                       j["damping_ratio"].get<double>());
+  else
+    out += fmt::format(", gamma_n = {:.6g} 1/s (c_n = gamma_n m*)\n", j["gamma_n_per_s"].get<double>());
+  const auto& sc = j["stiffest_contact"];
+  out += fmt::format("effective masses: smallest pair {:.6g} kg, smallest on a wall/frozen grain {:.6g} kg\n",
+                     j["m_eff_pair_min_kg"].get<double>(), j["m_eff_wall_min_kg"].get<double>());
+  out += fmt::format("stiffest contact: m* = {:.6g} kg, gamma_n = {:.6g} kg/s, t_c = {:.6g} s\n",
+                     sc["m_eff_kg"].get<double>(), sc["gamma_n_kg_per_s"].get<double>(),
+                     sc["t_c_s"].get<double>());
+  out += fmt::format("time step: dt = {:.6g} s = t_c / {:.4g}; {} steps = {:.6g} s; skin {:.4g} m\n",
+                     j["dt_s"].get<double>(), j["steps_per_collision"].get<double>(),
+                     j["steps"].get<std::int64_t>(), j["simulated_time_s"].get<double>(),
+                     j["skin_m"].get<double>());
+  out += "passes, in order, every step:\n";
+  int k = 1;
+  for (const auto& p : j["passes"]) out += fmt::format("  {}. {}\n", k++, p.get<std::string>());
+  out += "observers:";
+  for (const auto& o : j["observers"]) out += " " + o.get<std::string>();
+  if (j["observers"].empty()) out += " none";
+  out += "\n";
+  return out;
+}
+
+} // namespace hf

@@ -1,0 +1,27 @@
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hf {
+
+struct RunOptions {
+  std::string scene;             // scene file
+  std::string out;               // output directory; empty: write nothing
+  std::vector<std::string> sets; // --set key=value
+  int threads = 0;               // 0: OpenMP's default
+  std::int64_t steps = 0;        // 0: the scene's duration
+  bool progress = true;
+};
+
+// Loads, builds and runs a scene; returns summary.json's content (and writes
+// it to out/summary.json when out is set).
+nlohmann::json run_scene(const RunOptions& options);
+
+// `heapflow info`: what the scene resolves to, without stepping it.
+nlohmann::json scene_info(const std::string& scene, const std::vector<std::string>& sets);
+std::string format_info(const nlohmann::json& info);
+
+} // namespace hf

@@ -1,0 +1,70 @@
+// heapflow: the command line (design.md, "Interfaces others rely on").
+#include "app/RunCommand.hpp"
+#include "core/Error.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"heapflow: DEM workbench for granular flows (Super Stable Heap study)"};
+  app.require_subcommand(1);
+
+  hf::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "Run a scene and write DIR/summary.json");
+  run_cmd->add_option("scene", run.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--out", run.out, "Output directory (default: runs/<scene name>)");
+  run_cmd->add_option("--set", run.sets, "Override a scene key, e.g. --set contact.mu=0.3")
+      ->type_name("KEY=VALUE");
+  run_cmd->add_option("--threads", run.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  run_cmd->add_option("--steps", run.steps, "Run this many steps instead of time.duration")
+      ->check(CLI::PositiveNumber);
+  bool quiet = false;
+  run_cmd->add_flag("--quiet", quiet, "No progress line");
+
+  std::string info_scene;
+  std::vector<std::string> info_sets;
+  bool info_json = false;
+  auto* info_cmd = app.add_subcommand(
+      "info", "Print what a scene resolves to (t_c, dt, damping, masses, passes) without running");
+  info_cmd->add_option("scene", info_scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  info_cmd->add_option("--set", info_sets, "Override a scene key")->type_name("KEY=VALUE");
+  info_cmd->add_flag("--json", info_json, "Print JSON");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run_cmd) {
+      run.progress = !quiet;
+      if (run.out.empty()) {
+        std::string base = run.scene.substr(run.scene.find_last_of('/') + 1);
+        run.out = "runs/" + base.substr(0, base.find('.'));
+      }
+      const auto summary = hf::run_scene(run);
+      fmt::print("{}: {} particles, {} steps in {:.3g} s ({:.3g} particle-steps/s, {} threads); "
+                 "summary: {}/summary.json\n",
+                 summary["scene"].get<std::string>(), summary["particles"].get<std::size_t>(),
+                 summary["steps"].get<std::int64_t>(), summary["wall_seconds"].get<double>(),
+                 summary["particle_steps_per_second"].get<double>(), summary["threads"].get<int>(),
+                 run.out);
+    } else if (*info_cmd) {
+      const auto info = hf::scene_info(info_scene, info_sets);
+      if (info_json)
+        std::cout << info.dump(2) << "\n";
+      else
+        std::cout << hf::format_info(info);
+    }
+  } catch (const hf::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const hf::RunError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 4;
+  }
+  return 0;
+}

@@ -1,0 +1,24 @@
+#pragma once
+
+namespace hf {
+
+// Geometry and kinematics of one contact, as seen from particle i. The partner
+// is particle j, or a wall (a particle of infinite radius and mass).
+struct ContactGeom {
+  double nx, ny, nz;    // unit normal from the partner towards i [-]
+  double delta;         // overlap, R_i + R_j - r (or R_i - d for a wall) [m]
+  double vn;            // normal relative velocity (v_i - v_j).n [m/s]; d(delta)/dt = -vn
+  double vtx, vty, vtz; // tangential relative velocity of the surfaces at the contact [m/s]
+  double wrx, wry, wrz; // omega_i - omega_j [rad/s], filled only when a rolling role is on
+  double m_eff;         // reduced mass m_i m_j / (m_i + m_j); m_i for a wall or frozen partner [kg]
+  double dt;            // time step [s], for sub-models that integrate a history
+};
+
+// What a law returns for one contact.
+struct ContactForce {
+  double fx, fy, fz; // force on i [N]; the partner gets the opposite
+  double gx, gy, gz; // n x F_t [N]; torque on each side is -(lever arm) * g
+  double rx, ry, rz; // pure torque on i from a rolling role [N m]; the partner gets the opposite
+};
+
+} // namespace hf

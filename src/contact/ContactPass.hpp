@@ -1,0 +1,48 @@
+#pragma once
+// The interface the simulation sees: one virtual call per pass per step, none
+// per contact. Implementations are ContactForcePass<Law, ...> instantiations
+// chosen once by the registry.
+#include "core/ParticleStore.hpp"
+#include "core/PeriodicBox.hpp"
+#include "core/Plane.hpp"
+#include "core/Vec3.hpp"
+#include "neighbor/NeighborList.hpp"
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace hf {
+
+struct ForceContext {
+  const PairList* pairs;
+  const WallList* walls;
+  const std::vector<Plane>* planes;
+  Vec3 gravity; // [m/s^2]
+  double dt;    // [s]
+  PeriodicBox box;
+};
+
+class ContactPass {
+public:
+  virtual ~ContactPass() = default;
+  // Sets every particle's force and torque: gravity, pair contacts, wall contacts.
+  virtual void compute(ParticleStore& store, const ForceContext& ctx) = 0;
+  // After a neighbour rebuild: carries the history of each contact present in
+  // both lists. new_to_old maps new particle indices to those of the old lists.
+  virtual void carry_history(const PairList& old_pairs, const WallList& old_walls,
+                             const PairList& new_pairs, const WallList& new_walls,
+                             const std::vector<std::uint32_t>& new_to_old) = 0;
+  virtual std::string law_name() const = 0;
+  virtual std::vector<std::string> passes() const = 0;
+  virtual bool produces_torque() const = 0;
+  virtual int history_per_contact() const = 0; // doubles per contact, 0 if none
+  virtual std::size_t history_bytes() const = 0;
+  virtual std::size_t buffer_bytes() const = 0;
+  // Raw history for checkpoints.
+  virtual void write_history(std::ostream& out) const = 0;
+  virtual void read_history(std::istream& in) = 0;
+};
+
+} // namespace hf

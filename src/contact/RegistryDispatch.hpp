@@ -1,0 +1,51 @@
+#pragma once
+// Expands the runtime choices that remain (clipping, damping form, periodic
+// images, walls) into template arguments. Included by the Registry*.cpp files.
+#include "contact/ContactForcePass.hpp"
+#include "contact/Registry.hpp"
+#include "contact/damping/DampingMassScaled.hpp"
+#include "contact/damping/DampingRestitution.hpp"
+#include "contact/normal/NormalHooke.hpp"
+
+#include <cmath>
+
+namespace hf::registry_detail {
+
+template <class Law> typename Law::Params base_params(const ContactParameters& p) {
+  typename Law::Params out{};
+  out.normal.k_n = p.k_n;
+  if constexpr (std::is_same_v<typename Law::DampingModel, DampingRestitution>)
+    out.damping.two_zeta_sqrt_kn = 2.0 * p.zeta * std::sqrt(p.k_n);
+  else
+    out.damping.gamma_n = p.gamma_n;
+  return out;
+}
+
+template <class Law>
+std::unique_ptr<ContactPass> with_geometry(const typename Law::Params& p, bool periodic,
+                                           bool walls) {
+  if (periodic && walls) return std::make_unique<ContactForcePass<Law, true, true>>(p);
+  if (periodic) return std::make_unique<ContactForcePass<Law, true, false>>(p);
+  if (walls) return std::make_unique<ContactForcePass<Law, false, true>>(p);
+  return std::make_unique<ContactForcePass<Law, false, false>>(p);
+}
+
+// SetTangential(params&, const ContactParameters&) fills the tangential role.
+template <class Tangential, class SetTangential>
+std::unique_ptr<ContactPass> dispatch(const ContactChoice& c, const ContactParameters& p,
+                                      bool periodic, bool walls, SetTangential set) {
+  auto build = [&]<class Normal, class Damping>() {
+    using Law = ContactLaw<Normal, Damping, Tangential>;
+    auto params = base_params<Law>(p);
+    set(params.tangential, p);
+    return with_geometry<Law>(params, periodic, walls);
+  };
+  const bool restitution = c.damping == DampingKind::restitution;
+  if (c.clip_normal)
+    return restitution ? build.template operator()<NormalHookeClipped, DampingRestitution>()
+                       : build.template operator()<NormalHookeClipped, DampingMassScaled>();
+  return restitution ? build.template operator()<NormalHooke, DampingRestitution>()
+                     : build.template operator()<NormalHooke, DampingMassScaled>();
+}
+
+} // namespace hf::registry_detail

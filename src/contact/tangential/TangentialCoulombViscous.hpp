@@ -1,0 +1,37 @@
+#pragma once
+#include "contact/ContactGeom.hpp"
+
+#include <cmath>
+
+namespace hf {
+
+// The paper's regularised Coulomb law (Taberlet et al., "Simulation methods"):
+// F_t = -min(mu |F_n|, c_t |V_s|) V_s/|V_s|, opposite to the sliding velocity
+// V_s, with no spring and no history. Same as LAMMPS `pair granular ...
+// tangential linear_nohistory`, whose cap also uses |F_n| with its damping part.
+struct TangentialCoulombViscous {
+  static constexpr const char* name = "linear_nohistory";
+  static constexpr bool enabled = true;
+  static constexpr int history_size = 0;
+  struct Params {
+    double mu;            // friction coefficient [-]
+    double damping_ratio; // c_t = damping_ratio * c_n [-]
+  };
+  static void force(const ContactGeom& g, const Params& p, double fn, double c_n, double*,
+                    double& ftx, double& fty, double& ftz) {
+    const double c_t = p.damping_ratio * c_n; // [kg/s]
+    ftx = -c_t * g.vtx;
+    fty = -c_t * g.vty;
+    ftz = -c_t * g.vtz;
+    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const double cap = p.mu * std::fabs(fn);
+    if (ft2 > cap * cap) {
+      const double scale = cap / std::sqrt(ft2);
+      ftx *= scale;
+      fty *= scale;
+      ftz *= scale;
+    }
+  }
+};
+
+} // namespace hf

@@ -1,0 +1,68 @@
+#include "core/ParticleStore.hpp"
+
+#include <numbers>
+
+namespace hf {
+
+std::int64_t ParticleStore::add(const ParticleInit& p) {
+  const bool frozen = p.state == ParticleState::frozen;
+  // Sphere mass m = 4/3 pi R^3 rho [kg]; moment of inertia I = 2/5 m R^2 [kg m^2].
+  const double m = 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius * p.density;
+  const double inertia = 0.4 * m * p.radius * p.radius;
+  x.push_back(p.position.x());
+  y.push_back(p.position.y());
+  z.push_back(p.position.z());
+  const Vec3 v = frozen ? Vec3::Zero() : p.velocity;
+  const Vec3 w = frozen ? Vec3::Zero() : p.angular_velocity;
+  vx.push_back(v.x());
+  vy.push_back(v.y());
+  vz.push_back(v.z());
+  wx.push_back(w.x());
+  wy.push_back(w.y());
+  wz.push_back(w.z());
+  for (auto* f : {&fx, &fy, &fz, &tx, &ty, &tz}) f->push_back(0.0);
+  radius.push_back(p.radius);
+  mass.push_back(m);
+  // A frozen grain has infinite mass: the integrator then leaves it where it is
+  // without a branch, and the reduced mass of a contact with it is that of the
+  // free partner, m* = 1 / (1/m_i + 0).
+  inv_mass.push_back(frozen ? 0.0 : 1.0 / m);
+  inv_inertia.push_back(frozen ? 0.0 : 1.0 / inertia);
+  material.push_back(p.material);
+  state.push_back(p.state);
+  const std::int64_t new_id = m_next_id++;
+  id.push_back(new_id);
+  m_index_of_id.push_back(static_cast<std::int64_t>(size() - 1));
+  return new_id;
+}
+
+namespace {
+template <typename T> void apply(std::vector<T>& a, const std::vector<std::uint32_t>& new_to_old) {
+  std::vector<T> out(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) out[k] = a[new_to_old[k]];
+  a.swap(out);
+}
+} // namespace
+
+void ParticleStore::permute(const std::vector<std::uint32_t>& new_to_old) {
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &mass, &inv_mass, &inv_inertia})
+    apply(*a, new_to_old);
+  apply(material, new_to_old);
+  apply(state, new_to_old);
+  apply(id, new_to_old);
+  for (std::size_t k = 0; k < id.size(); ++k) m_index_of_id[id[k]] = static_cast<std::int64_t>(k);
+}
+
+std::int64_t ParticleStore::index_of(std::int64_t stable_id) const {
+  if (stable_id < 0 || stable_id >= static_cast<std::int64_t>(m_index_of_id.size())) return -1;
+  return m_index_of_id[stable_id];
+}
+
+std::size_t ParticleStore::count_free() const {
+  std::size_t n = 0;
+  for (auto s : state) n += s == ParticleState::free;
+  return n;
+}
+
+} // namespace hf

@@ -1,0 +1,21 @@
+#pragma once
+// Velocity Verlet for translation and rotation (Allen & Tildesley, sec. 3.2),
+// split as LAMMPS fix nve/sphere does: the force pass runs between the halves
+// and sees the half-step velocities.
+#include "core/ParticleStore.hpp"
+
+#include <vector>
+
+namespace hf {
+
+// v += dt/2 F/m; x += dt v; w += dt/2 T/I (rotation only when something makes
+// torque). Frozen grains have 1/m = 1/I = 0 and v = 0, so they stay put.
+// Returns the largest squared displacement from the reference positions [m^2],
+// used to decide when the neighbour list must be rebuilt.
+double verlet_first_half(ParticleStore& s, double dt, bool rotation,
+                         const std::vector<double>& ref_x, const std::vector<double>& ref_y,
+                         const std::vector<double>& ref_z);
+// v += dt/2 F/m; w += dt/2 T/I.
+void verlet_second_half(ParticleStore& s, double dt, bool rotation);
+
+} // namespace hf

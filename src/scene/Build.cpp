@@ -1,0 +1,217 @@
+#include "scene/Build.hpp"
+
+#include "boundary/Walls.hpp"
+#include "contact/Restitution.hpp"
+#include "core/Error.hpp"
+#include "core/Random.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hf {
+namespace {
+
+std::uint16_t material_index(const SceneSpec& s, const std::string& name, const std::string& where,
+                             const std::string& key) {
+  for (std::size_t k = 0; k < s.materials.size(); ++k)
+    if (s.materials[k].name == name) return static_cast<std::uint16_t>(k);
+  throw InputError(fmt::format("{}: {}: material \"{}\" is not defined in [[materials]]", where,
+                               key, name));
+}
+
+void add_fill(const SceneSpec& s, std::size_t index, const FillSpec& f, Random& rng,
+              ParticleStore& store) {
+  const std::string key = fmt::format("fill[{}]", index);
+  const std::uint16_t mat = material_index(s, f.material, f.where, key + ".material");
+  // Simple cubic lattice with the largest grain's diameter plus 2 % as spacing,
+  // filled x first, then y, then z, so no two grains overlap.
+  const double r_max = f.radius * (1.0 + f.polydispersity);
+  const double a = 2.0 * r_max * 1.02; // [m]
+  std::int64_t n[3];
+  for (int d = 0; d < 3; ++d)
+    n[d] = static_cast<std::int64_t>(std::floor((f.region_max[d] - f.region_min[d]) / a));
+  const std::int64_t capacity = n[0] * n[1] * n[2];
+  if (capacity < f.count)
+    throw InputError(fmt::format(
+        "{}: {}.count: {} grains do not fit: the region holds at most {} on a lattice of "
+        "spacing {:.4g} m",
+        f.where, key, f.count, capacity, a));
+  for (std::int64_t k = 0; k < f.count; ++k) {
+    const std::int64_t ix = k % n[0], iy = (k / n[0]) % n[1], iz = k / (n[0] * n[1]);
+    ParticleInit p;
+    p.radius = f.radius * (1.0 + f.polydispersity * rng.uniform(-1.0, 1.0));
+    const double room = 0.5 * (0.5 * a - p.radius); // random offset stays inside the cell
+    p.position = f.region_min + Vec3((ix + 0.5) * a + rng.uniform(-room, room),
+                                     (iy + 0.5) * a + rng.uniform(-room, room),
+                                     (iz + 0.5) * a + rng.uniform(-room, room));
+    p.velocity = f.velocity;
+    if (f.velocity_jitter > 0)
+      for (int d = 0; d < 3; ++d) p.velocity[d] += rng.uniform(-f.velocity_jitter, f.velocity_jitter);
+    p.density = s.materials[mat].density;
+    p.material = mat;
+    p.state = f.frozen ? ParticleState::frozen : ParticleState::free;
+    store.add(p);
+  }
+}
+
+void check_inside_walls(const SceneSpec& s, const ParticleStore& store) {
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    const Vec3 p(store.x[i], store.y[i], store.z[i]);
+    for (const Plane& w : s.walls) {
+      if ((p - w.point).dot(w.normal) > 0) continue;
+      const std::string where = i < s.particles.size() ? s.particles[i].where : s.file;
+      throw InputError(fmt::format(
+          "{}: walls: particle {} at ({:.4g}, {:.4g}, {:.4g}) m is behind wall \"{}\" (point "
+          "({:.4g}, {:.4g}, {:.4g}), normal ({:.3g}, {:.3g}, {:.3g})): the walls must enclose "
+          "every particle",
+          where, store.id[i], p.x(), p.y(), p.z(), w.name, w.point.x(), w.point.y(), w.point.z(),
+          w.normal.x(), w.normal.y(), w.normal.z()));
+    }
+  }
+}
+
+} // namespace
+
+BuiltScene build(const SceneSpec& s) {
+  SimulationSetup setup;
+  ParticleStore& store = setup.particles;
+  for (std::size_t k = 0; k < s.particles.size(); ++k) {
+    const ParticleSpec& q = s.particles[k];
+    ParticleInit p;
+    p.position = q.position;
+    p.velocity = q.velocity;
+    p.angular_velocity = q.angular_velocity;
+    p.radius = q.radius;
+    p.material = material_index(s, q.material, q.where, fmt::format("particles[{}].material", k));
+    p.density = s.materials[p.material].density;
+    p.state = q.frozen ? ParticleState::frozen : ParticleState::free;
+    store.add(p);
+  }
+  Random rng(s.seed);
+  for (std::size_t k = 0; k < s.fills.size(); ++k) add_fill(s, k, s.fills[k], rng, store);
+  check_inside_walls(s, store);
+
+  DerivedQuantities d;
+  d.particles = store.size();
+  d.frozen = store.size() - store.count_free();
+  d.r_min = *std::min_element(store.radius.begin(), store.radius.end());
+  d.r_max = *std::max_element(store.radius.begin(), store.radius.end());
+  double r_mean = 0;
+  for (double r : store.radius) r_mean += r;
+  r_mean /= static_cast<double>(store.size());
+
+  // Contact parameters.
+  const ContactSpec& cs = s.contact;
+  ContactParameters cp;
+  cp.k_n = cs.k_n;
+  cp.mu = cs.mu;
+  cp.k_t = cs.k_t_ratio * cs.k_n;
+  cp.tangential_damping_ratio = cs.tangential_damping_ratio;
+  if (cs.choice.damping == DampingKind::restitution) {
+    const double e = *cs.restitution;
+    if (cs.choice.clip_normal) {
+      if (e < clipped_restitution_min())
+        throw InputError(fmt::format(
+            "{}: contact.restitution: {} is below {:.4f}, the lowest e the clipped law reaches "
+            "while underdamped",
+            s.file, e, clipped_restitution_min()));
+      cp.zeta = clipped_damping_ratio_from_restitution(e);
+    } else {
+      cp.zeta = damping_ratio_from_restitution(e);
+    }
+    d.zeta = cp.zeta;
+  } else {
+    cp.gamma_n = *cs.gamma_n;
+    d.gamma_n = cp.gamma_n;
+  }
+
+  // Collision time of the stiffest contact: the smallest reduced mass, among
+  // the two lightest free grains and a light grain on a wall or frozen grain.
+  std::vector<double> free_masses;
+  for (std::size_t i = 0; i < store.size(); ++i)
+    if (store.state[i] == ParticleState::free) free_masses.push_back(store.mass[i]);
+  std::sort(free_masses.begin(), free_masses.end());
+  std::vector<double> candidates;
+  if (free_masses.size() >= 2) {
+    d.m_eff_pair_min = free_masses[0] * free_masses[1] / (free_masses[0] + free_masses[1]);
+    candidates.push_back(d.m_eff_pair_min);
+  }
+  if (!free_masses.empty() && (!s.walls.empty() || d.frozen > 0)) {
+    d.m_eff_wall_min = free_masses[0];
+    candidates.push_back(d.m_eff_wall_min);
+  }
+  if (candidates.empty())
+    throw InputError(fmt::format("{}: particles: the scene has no contact that can happen (it "
+                                 "needs two free grains, or a free grain and a wall)",
+                                 s.file));
+  d.t_c = std::numeric_limits<double>::infinity();
+  for (double m : candidates) {
+    const double c = normal_damping(cs.choice, cp, m);
+    const double eta = c / (2.0 * m);
+    if (eta * eta >= cs.k_n / m)
+      throw InputError(fmt::format("{}: contact.gamma_n: the contact with m* = {:.4g} kg is "
+                                   "overdamped (c_n/(2 m*) >= sqrt(k_n/m*)); lower gamma_n",
+                                   s.file, m));
+    const double t = collision_time(cs.k_n, m, c);
+    if (t < d.t_c) {
+      d.t_c = t;
+      d.m_eff_stiffest = m;
+      d.c_n_stiffest = c;
+    }
+  }
+  d.dt = choose_time_step(d.t_c, s.time_step, s.file.c_str());
+  d.steps = s.steps > 0 ? s.steps
+                        : static_cast<std::int64_t>(std::ceil(s.duration / d.dt * (1 - 1e-12)));
+  d.skin = s.skin ? *s.skin : 0.15 * 2.0 * r_mean;
+
+  setup.box.periodic_x = s.periodic_x;
+  setup.box.periodic_y = s.periodic_y;
+  setup.box.x_lo = s.x_lo;
+  setup.box.x_hi = s.x_hi;
+  setup.box.y_lo = s.y_lo;
+  setup.box.y_hi = s.y_hi;
+  const double cell = 2.0 * d.r_max + d.skin;
+  for (int axis = 0; axis < 2; ++axis) {
+    const bool on = axis == 0 ? s.periodic_x : s.periodic_y;
+    const double len = axis == 0 ? setup.box.length_x() : setup.box.length_y();
+    if (on && len < 3.0 * cell)
+      throw InputError(fmt::format(
+          "{}: domain.periodic_{}: the periodic length {:.4g} m must be at least 3 cut-offs "
+          "(3 x (2 R_max + skin) = {:.4g} m)",
+          s.file, axis == 0 ? 'x' : 'y', len, 3.0 * cell));
+  }
+  for (const auto& obs : {s.observe.speed_ratio}) {
+    if (obs && (*obs < 0 || *obs >= static_cast<std::int64_t>(store.size())))
+      throw InputError(fmt::format("{}: observe.speed_ratio.particle: no particle {} (the scene "
+                                   "has {})",
+                                   s.file, *obs, store.size()));
+  }
+  if (s.observe.pair_collision) {
+    const auto [a, b] = *s.observe.pair_collision;
+    const auto n = static_cast<std::int64_t>(store.size());
+    if (a >= n || b >= n || a == b)
+      throw InputError(fmt::format("{}: observe.pair_collision.particles: [{}, {}] must name two "
+                                   "different particles below {}",
+                                   s.file, a, b, n));
+  }
+  if (s.observe.wall_collision &&
+      s.observe.wall_collision->first >= static_cast<std::int64_t>(store.size()))
+    throw InputError(fmt::format("{}: observe.wall_collision.particle: no particle {}", s.file,
+                                 s.observe.wall_collision->first));
+
+  setup.walls = s.walls;
+  setup.gravity = s.gravity;
+  setup.dt = d.dt;
+  setup.skin = d.skin;
+  setup.sort_every = s.sort_every;
+  setup.contact = make_contact_pass(cs.choice, cp, setup.box.any(), !s.walls.empty());
+  BuiltScene out;
+  out.derived = d;
+  out.sim = std::make_unique<Simulation>(std::move(setup));
+  return out;
+}
+
+} // namespace hf

@@ -1,0 +1,34 @@
+#pragma once
+#include "scene/SceneSpec.hpp"
+#include "sim/Simulation.hpp"
+
+#include <memory>
+
+namespace hf {
+
+// Quantities derived from a scene before it runs (`heapflow info`).
+struct DerivedQuantities {
+  double t_c = 0;            // collision time of the stiffest contact [s]
+  double m_eff_stiffest = 0; // its reduced mass [kg]
+  double c_n_stiffest = 0;   // its normal damping coefficient [kg/s]
+  double m_eff_pair_min = 0; // smallest free-free reduced mass [kg] (0 if < 2 free grains)
+  double m_eff_wall_min = 0; // smallest free-wall/frozen reduced mass [kg] (0 if none)
+  double zeta = 0;           // damping ratio [-] (restitution damping)
+  double gamma_n = 0;        // [1/s] (mass-scaled damping)
+  double dt = 0;             // [s]
+  std::int64_t steps = 0;
+  double skin = 0;           // [m]
+  double r_min = 0, r_max = 0; // [m]
+  std::size_t particles = 0, frozen = 0;
+};
+
+struct BuiltScene {
+  std::unique_ptr<Simulation> sim;
+  DerivedQuantities derived;
+};
+
+// Generates the particles (seeded), resolves the contact law and time step,
+// and makes the Simulation. Throws InputError for scenes that cannot run.
+BuiltScene build(const SceneSpec& spec);
+
+} // namespace hf

@@ -1,0 +1,224 @@
+#include "boundary/Walls.hpp"
+#include "core/Error.hpp"
+#include "scene/Overrides.hpp"
+#include "scene/SceneSpec.hpp"
+#include "scene/TomlReader.hpp"
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace hf {
+namespace {
+
+constexpr std::int64_t kMaxCount = 100'000'000;
+
+void read_time(TomlReader& t, SceneSpec& s) {
+  const bool by_duration = t.has("duration"), by_steps = t.has("steps");
+  if (by_duration == by_steps) t.fail("duration", "give exactly one of time.duration and time.steps");
+  if (by_duration) s.duration = t.number("duration", Range::positive());
+  if (by_steps) s.steps = t.integer("steps", 1, std::int64_t(1) << 50);
+  if (t.has("dt") && t.has("steps_per_collision"))
+    t.fail("dt", "give at most one of time.dt and time.steps_per_collision");
+  s.time_step.dt = t.number_or("dt", 0.0, Range::positive());
+  s.time_step.steps_per_collision = t.number_or("steps_per_collision", 50.0, {1, 1e9, false, false});
+  s.time_step.allow_coarse_dt = t.boolean_or("allow_coarse_dt", false);
+  t.finish();
+}
+
+void read_gravity(TomlReader& g, SceneSpec& s) {
+  if (g.has("vector")) {
+    if (g.has("magnitude") || g.has("tilt_deg"))
+      g.fail("vector", "give either gravity.vector or gravity.magnitude with gravity.tilt_deg");
+    s.gravity = g.vec3("vector");
+  } else {
+    // Channel tilt theta: x runs down the slope, z is normal to the base,
+    // g = |g| (sin theta, 0, -cos theta).
+    const double mag = g.number_or("magnitude", 9.81, Range::non_negative());
+    const double tilt = g.number_or("tilt_deg", 0.0, {-90, 90, false, false});
+    const double th = tilt * std::numbers::pi / 180.0;
+    s.gravity = Vec3(mag * std::sin(th), 0.0, -mag * std::cos(th));
+  }
+  g.finish();
+}
+
+void read_contact(TomlReader& c, SceneSpec& s) {
+  ContactSpec& k = s.contact;
+  c.string_or("normal", "hooke", {"hooke"});
+  k.k_n = c.number("k_n", Range::positive());
+  k.choice.clip_normal = c.boolean_or("clip_normal", false);
+  const bool has_e = c.has("restitution"), has_g = c.has("gamma_n");
+  if (has_e == has_g)
+    c.fail("restitution", "give exactly one of contact.restitution (e) and contact.gamma_n [1/s]");
+  if (has_e) {
+    k.restitution = c.number("restitution", {0, 1, true, false});
+    k.choice.damping = DampingKind::restitution;
+  } else {
+    k.gamma_n = c.number("gamma_n", Range::non_negative());
+    k.choice.damping = DampingKind::mass_scaled;
+  }
+  const std::string tangential =
+      c.string_or("tangential", "none", {"none", "linear_nohistory", "linear_history"});
+  k.choice.tangential = tangential == "none"               ? TangentialKind::none
+                        : tangential == "linear_nohistory" ? TangentialKind::linear_nohistory
+                                                           : TangentialKind::linear_history;
+  if (k.choice.tangential != TangentialKind::none) {
+    k.mu = c.number("mu", Range::non_negative());
+    k.tangential_damping_ratio =
+        c.number_or("tangential_damping_ratio", 0.5, Range::non_negative());
+  }
+  if (k.choice.tangential == TangentialKind::linear_history)
+    k.k_t_ratio = c.number_or("k_t_ratio", 2.0 / 7.0, Range::positive());
+  c.finish();
+}
+
+Vec3 read_unit_normal(TomlReader& t, std::string_view key) {
+  const Vec3 n = t.vec3(key);
+  if (!(n.norm() > 0)) t.fail(key, "must not be the zero vector");
+  return unit_normal(n);
+}
+
+} // namespace
+
+SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  SceneSpec s;
+  s.file = path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the scene file", path));
+  std::stringstream buf;
+  buf << in.rdbuf();
+  s.text = buf.str();
+  toml::table root;
+  try {
+    root = toml::parse(s.text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: TOML syntax: {}", path, e.source().begin.line,
+                                 e.description()));
+  }
+  for (const auto& o : overrides) apply_override(root, o);
+
+  TomlReader top(root, "", path);
+  if (auto scene = top.table("scene")) {
+    s.name = scene->string_or("name", "");
+    s.seed = static_cast<std::uint64_t>(scene->integer_or("seed", 1, 0, INT64_MAX));
+    scene->string_or("description", "");
+    scene->finish();
+  }
+  if (s.name.empty()) {
+    const auto slash = path.find_last_of('/');
+    std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+    s.name = base.substr(0, base.find('.'));
+  }
+  auto time = top.table("time");
+  if (!time) top.fail("time", "missing (required): [time] with duration or steps");
+  read_time(*time, s);
+  if (auto g = top.table("gravity"))
+    read_gravity(*g, s);
+
+  auto materials = top.tables("materials");
+  if (materials.empty()) top.fail("materials", "missing (required): at least one [[materials]]");
+  for (auto& m : materials) {
+    MaterialSpec spec;
+    spec.name = m.string("name");
+    for (const auto& other : s.materials)
+      if (other.name == spec.name) m.fail("name", fmt::format("material \"{}\" is defined twice", spec.name));
+    spec.density = m.number("density", Range::positive());
+    m.finish();
+    s.materials.push_back(spec);
+  }
+  auto contact = top.table("contact");
+  if (!contact) top.fail("contact", "missing (required): [contact]");
+  read_contact(*contact, s);
+
+  if (auto nb = top.table("neighbor")) {
+    if (nb->has("skin")) s.skin = nb->number("skin", Range::positive());
+    s.sort_every = static_cast<int>(nb->integer_or("sort_every", 20, 0, 1'000'000));
+    nb->finish();
+  }
+  if (auto d = top.table("domain")) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const char* key = axis == 0 ? "periodic_x" : "periodic_y";
+      if (!d->has(key)) continue;
+      const auto v = d->numbers(key, 2, Range::any());
+      if (!(v[1] > v[0])) d->fail(key, "expected [low, high] with high > low");
+      (axis == 0 ? s.periodic_x : s.periodic_y) = true;
+      (axis == 0 ? s.x_lo : s.y_lo) = v[0];
+      (axis == 0 ? s.x_hi : s.y_hi) = v[1];
+    }
+    d->finish();
+  }
+  for (auto& w : top.tables("walls")) {
+    Plane p;
+    p.name = w.string_or("name", fmt::format("wall{}", s.walls.size()));
+    p.point = w.vec3("point");
+    p.normal = read_unit_normal(w, "normal");
+    w.finish();
+    s.walls.push_back(p);
+  }
+  for (auto& p : top.tables("particles")) {
+    ParticleSpec q;
+    q.where = p.location("radius");
+    q.position = p.vec3("position");
+    q.velocity = p.vec3_or("velocity", Vec3::Zero());
+    q.angular_velocity = p.vec3_or("angular_velocity", Vec3::Zero());
+    q.radius = p.number("radius", Range::positive());
+    q.material = p.string("material");
+    q.frozen = p.boolean_or("frozen", false);
+    p.finish();
+    s.particles.push_back(q);
+  }
+  for (auto& f : top.tables("fill")) {
+    FillSpec q;
+    q.where = f.location("count");
+    q.material = f.string("material");
+    q.count = f.integer("count", 1, kMaxCount);
+    q.region_min = f.vec3("region_min");
+    q.region_max = f.vec3("region_max");
+    for (int d = 0; d < 3; ++d)
+      if (!(q.region_max[d] > q.region_min[d]))
+        f.fail("region_max", "must be above region_min in x, y and z");
+    q.radius = f.number("radius", Range::positive());
+    q.polydispersity = f.number_or("polydispersity", 0.0, {0, 1, false, true});
+    q.velocity = f.vec3_or("velocity", Vec3::Zero());
+    q.velocity_jitter = f.number_or("velocity_jitter", 0.0, Range::non_negative());
+    q.frozen = f.boolean_or("frozen", false);
+    f.finish();
+    s.fills.push_back(q);
+  }
+  if (s.particles.empty() && s.fills.empty())
+    top.fail("particles", "the scene has no particles: add [[particles]] or [[fill]]");
+
+  if (auto ob = top.table("observe")) {
+    if (auto pc = ob->table("pair_collision")) {
+      const auto v = pc->numbers("particles", 2, Range::non_negative());
+      s.observe.pair_collision = {static_cast<std::int64_t>(v[0]), static_cast<std::int64_t>(v[1])};
+      pc->finish();
+    }
+    if (auto wc = ob->table("wall_collision")) {
+      const std::int64_t id = wc->integer("particle", 0, kMaxCount);
+      const std::string wall = wc->string("wall");
+      std::size_t index = s.walls.size();
+      for (std::size_t k = 0; k < s.walls.size(); ++k)
+        if (s.walls[k].name == wall) index = k;
+      if (index == s.walls.size()) wc->fail("wall", fmt::format("no wall named \"{}\"", wall));
+      s.observe.wall_collision = {id, index};
+      wc->finish();
+    }
+    if (auto sr = ob->table("speed_ratio")) {
+      s.observe.speed_ratio = sr->integer("particle", 0, kMaxCount);
+      sr->finish();
+    }
+    if (auto st = ob->table("settle")) {
+      s.observe.settle_box = {st->vec3("box_min"), st->vec3("box_max")};
+      st->finish();
+    }
+    ob->finish();
+  }
+  top.finish();
+  return s;
+}
+
+} // namespace hf

@@ -1,0 +1,86 @@
+#pragma once
+// A scene as plain validated data (design.md: description apart from the
+// running Simulation). Units are SI throughout.
+#include "contact/Registry.hpp"
+#include "core/Plane.hpp"
+#include "core/Vec3.hpp"
+#include "integrate/TimeStep.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hf {
+
+struct MaterialSpec {
+  std::string name;
+  double density = 0; // [kg/m^3]
+};
+
+struct ContactSpec {
+  ContactChoice choice;
+  double k_n = 0;                     // [N/m]
+  std::optional<double> restitution;  // e, converted to a damping ratio
+  std::optional<double> gamma_n;      // [1/s], c_n = gamma_n m*
+  double mu = 0.5;                    // [-]
+  double k_t_ratio = 2.0 / 7.0;       // k_t = k_t_ratio k_n [-]
+  double tangential_damping_ratio = 0.5; // c_t = ratio c_n [-]
+};
+
+struct ParticleSpec {
+  Vec3 position{0, 0, 0};         // [m]
+  Vec3 velocity{0, 0, 0};         // [m/s]
+  Vec3 angular_velocity{0, 0, 0}; // [rad/s]
+  double radius = 0;              // [m]
+  std::string material;
+  bool frozen = false;
+  std::string where; // file:line for messages
+};
+
+// Grains on a lattice inside a box, with random radii and a small random offset.
+struct FillSpec {
+  std::string material;
+  std::int64_t count = 0;
+  Vec3 region_min{0, 0, 0}, region_max{0, 0, 0}; // [m]
+  double radius = 0;                              // mean radius [m]
+  double polydispersity = 0;                      // radii uniform in R (1 +- p) [-]
+  Vec3 velocity{0, 0, 0};                         // [m/s]
+  double velocity_jitter = 0;                     // random velocity components in +-this [m/s]
+  bool frozen = false;
+  std::string where;
+};
+
+struct ObserveSpec {
+  std::optional<std::pair<std::int64_t, std::int64_t>> pair_collision; // particle ids
+  std::optional<std::pair<std::int64_t, std::size_t>> wall_collision;  // particle id, wall index
+  std::optional<std::int64_t> speed_ratio;                             // particle id
+  std::optional<std::pair<Vec3, Vec3>> settle_box;                     // [m]
+};
+
+struct SceneSpec {
+  std::string file;
+  std::string text; // the scene file as read, for provenance
+  std::string name;
+  std::uint64_t seed = 1;
+  double duration = 0;              // [s]; 0 when steps is given
+  std::int64_t steps = 0;           // 0 when duration is given
+  TimeStepPolicy time_step;
+  Vec3 gravity{0, 0, 0};            // [m/s^2]
+  std::vector<MaterialSpec> materials;
+  ContactSpec contact;
+  std::optional<double> skin;       // [m]
+  int sort_every = 20;
+  bool periodic_x = false, periodic_y = false;
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0; // periodic box [m]
+  std::vector<Plane> walls;
+  std::vector<ParticleSpec> particles;
+  std::vector<FillSpec> fills;
+  ObserveSpec observe;
+};
+
+// Reads and validates a scene file; overrides are "dotted.key=value" strings
+// (the command line's --set), applied before validation.
+SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+} // namespace hf

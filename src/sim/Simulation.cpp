@@ -1,0 +1,123 @@
+#include "sim/Simulation.hpp"
+
+#include "core/Sha256.hpp"
+#include "integrate/VelocityVerlet.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace hf {
+
+Simulation::Simulation(SimulationSetup setup)
+    : m_store(std::move(setup.particles)), m_walls(std::move(setup.walls)),
+      m_gravity(setup.gravity), m_dt(setup.dt), m_skin(setup.skin),
+      m_sort_every(setup.sort_every), m_box(setup.box), m_contact(std::move(setup.contact)) {
+  m_rotation = m_contact->produces_torque();
+  rebuild_neighbors();
+  compute_forces();
+}
+
+namespace {
+double max_radius(const ParticleStore& s) {
+  double r = 0;
+  for (double q : s.radius) r = std::max(r, q);
+  return r;
+}
+
+} // namespace
+
+void Simulation::rebuild_neighbors() {
+  wrap_periodic(m_store, m_box);
+  const double cell = 2.0 * max_radius(m_store) + m_skin;
+  m_grid.bin(m_store, cell, m_box);
+  const std::size_t n = m_store.size();
+  std::vector<std::uint32_t> new_to_old(n);
+  std::iota(new_to_old.begin(), new_to_old.end(), 0u);
+  // Spatial sort: particles of one cell become neighbours in memory, so the
+  // contact loops read nearby cache lines (counting sort by cell, stable).
+  if (m_sort_every > 0 && m_rebuilds % m_sort_every == 0) {
+    new_to_old = m_grid.order();
+    m_store.permute(new_to_old);
+    m_grid.bin(m_store, cell, m_box);
+  }
+  PairList old_pairs = std::move(m_pairs);
+  WallList old_walls = std::move(m_wall_list);
+  m_pairs = PairList{};
+  m_wall_list = WallList{};
+  build_pair_list(m_store, m_grid, m_skin, m_box, m_pairs);
+  build_wall_list(m_store, m_walls, m_skin, m_wall_list);
+  m_contact->carry_history(old_pairs, old_walls, m_pairs, m_wall_list, new_to_old);
+  m_ref_x = m_store.x;
+  m_ref_y = m_store.y;
+  m_ref_z = m_store.z;
+  ++m_rebuilds;
+}
+
+void Simulation::compute_forces() {
+  ForceContext ctx{&m_pairs, &m_wall_list, &m_walls, m_gravity, m_dt, m_box};
+  m_contact->compute(m_store, ctx);
+}
+
+void Simulation::step(std::int64_t n) {
+  // Rebuild when a particle may have moved half the skin: then no pair closer
+  // than its contact distance can be missing from the list.
+  const double trigger = 0.25 * m_skin * m_skin;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const double moved = verlet_first_half(m_store, m_dt, m_rotation, m_ref_x, m_ref_y, m_ref_z);
+    if (moved > trigger) rebuild_neighbors();
+    compute_forces();
+    verlet_second_half(m_store, m_dt, m_rotation);
+    ++m_step;
+    m_time = static_cast<double>(m_step) * m_dt;
+  }
+}
+
+std::vector<std::string> Simulation::passes() const {
+  std::vector<std::string> out;
+  out.push_back(std::string("velocity Verlet, first half (translation") +
+                (m_rotation ? " + rotation)" : ")"));
+  out.push_back("neighbour check: rebuild cell grid + Verlet list when a grain moved skin/2" +
+                std::string(m_sort_every > 0 ? ", spatial sort every " +
+                                                   std::to_string(m_sort_every) + " rebuilds"
+                                             : "") +
+                (m_box.any() ? ", periodic wrap" : "") + (m_walls.empty() ? "" : ", wall list"));
+  for (auto& p : m_contact->passes()) out.push_back(p);
+  out.push_back(std::string("velocity Verlet, second half (translation") +
+                (m_rotation ? " + rotation)" : ")"));
+  return out;
+}
+
+std::string Simulation::state_sha256() const {
+  const std::size_t n = m_store.size();
+  std::vector<std::size_t> by_id(n);
+  std::iota(by_id.begin(), by_id.end(), std::size_t{0});
+  std::sort(by_id.begin(), by_id.end(),
+            [&](std::size_t a, std::size_t b) { return m_store.id[a] < m_store.id[b]; });
+  Sha256 h;
+  for (std::size_t i : by_id) {
+    const double v[9] = {m_store.x[i],  m_store.y[i],  m_store.z[i],  m_store.vx[i], m_store.vy[i],
+                         m_store.vz[i], m_store.wx[i], m_store.wy[i], m_store.wz[i]};
+    h.update(&m_store.id[i], sizeof(std::int64_t));
+    h.update(v, sizeof v);
+  }
+  return h.hex_digest();
+}
+
+std::size_t Simulation::memory_bytes() const {
+  const auto& s = m_store;
+  std::size_t b = 0;
+  for (const auto* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy,
+                        &s.fz, &s.tx, &s.ty, &s.tz, &s.radius, &s.mass, &s.inv_mass,
+                        &s.inv_inertia, &m_ref_x, &m_ref_y, &m_ref_z})
+    b += a->capacity() * sizeof(double);
+  b += s.material.capacity() * 2 + s.state.capacity() + s.id.capacity() * 8 + s.size() * 8;
+  b += (m_pairs.row_start.capacity() + m_pairs.partner.capacity() + m_pairs.rev_start.capacity() +
+        m_pairs.rev_pair.capacity()) *
+       4;
+  b += m_pairs.shift_x.capacity() + m_pairs.shift_y.capacity();
+  b += (m_wall_list.row_start.capacity()) * 4 + m_wall_list.wall.capacity() * 2;
+  b += m_contact->history_bytes() + m_contact->buffer_bytes();
+  return b;
+}
+
+} // namespace hf

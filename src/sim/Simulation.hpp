@@ -1,0 +1,75 @@
+#pragma once
+// Owns the particle store, the neighbour lists and the force passes, and
+// advances them. Observers get a const view (particles(), time()).
+#include "contact/ContactPass.hpp"
+#include "core/ParticleStore.hpp"
+#include "core/PeriodicBox.hpp"
+#include "core/Plane.hpp"
+#include "neighbor/CellGrid.hpp"
+#include "neighbor/NeighborList.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hf {
+
+struct SimulationSetup {
+  ParticleStore particles;
+  std::vector<Plane> walls;
+  Vec3 gravity{0, 0, 0}; // [m/s^2]
+  double dt = 0;         // [s]
+  double skin = 0;       // Verlet skin [m]
+  int sort_every = 20;   // spatial sort every this many rebuilds; 0: never
+  PeriodicBox box;
+  std::unique_ptr<ContactPass> contact;
+};
+
+class Simulation {
+public:
+  explicit Simulation(SimulationSetup setup);
+
+  void step(std::int64_t n = 1);
+  // Rebuilds the neighbour lists now (tests use it to show history survives).
+  void rebuild_neighbors();
+
+  const ParticleStore& particles() const { return m_store; }
+  const std::vector<Plane>& walls() const { return m_walls; }
+  const PairList& pairs() const { return m_pairs; }
+  const ContactPass& contact() const { return *m_contact; }
+  double time() const { return m_time; }
+  double dt() const { return m_dt; }
+  std::int64_t step_count() const { return m_step; }
+  std::int64_t rebuild_count() const { return m_rebuilds; }
+  const Vec3& gravity() const { return m_gravity; }
+  const PeriodicBox& box() const { return m_box; }
+  double skin() const { return m_skin; }
+  // Every pass a step runs, in order: what `heapflow info` prints.
+  std::vector<std::string> passes() const;
+  // SHA-256 of the positions, velocities and angular velocities, bit for bit,
+  // in stable-id order (independent of the internal sort).
+  std::string state_sha256() const;
+  std::size_t memory_bytes() const;
+
+private:
+  void compute_forces();
+
+  ParticleStore m_store;
+  std::vector<Plane> m_walls;
+  Vec3 m_gravity;
+  double m_dt, m_skin;
+  int m_sort_every;
+  PeriodicBox m_box;
+  std::unique_ptr<ContactPass> m_contact;
+  CellGrid m_grid;
+  PairList m_pairs;
+  WallList m_wall_list;
+  std::vector<double> m_ref_x, m_ref_y, m_ref_z; // positions at the last rebuild [m]
+  double m_time = 0;
+  std::int64_t m_step = 0;
+  std::int64_t m_rebuilds = 0;
+  bool m_rotation = false;
+};
+
+} // namespace hf
