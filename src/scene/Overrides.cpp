@@ -9,7 +9,7 @@
 
 namespace hf {
 
-void apply_override(toml::table& scene, const std::string& assignment) {
+std::string apply_override(toml::table& scene, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(fmt::format("--set {}: expected key=value", assignment));
@@ -31,6 +31,7 @@ void apply_override(toml::table& scene, const std::string& assignment) {
     start = dot + 1;
   }
   toml::table* table = &scene;
+  std::string key;
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
     toml::node* next = table->get(parts[k]);
     if (!next) {
@@ -46,14 +47,17 @@ void apply_override(toml::table& scene, const std::string& assignment) {
       if (i >= arr->size() || !(*arr)[i].is_table())
         throw InputError(fmt::format("--set {}: {} has no element {}", assignment, parts[k], i));
       table = (*arr)[i].as_table();
+      key += parts[k] + "[" + idx + "].";
       ++k;
       continue;
     }
     table = next->as_table();
     if (!table)
       throw InputError(fmt::format("--set {}: {} is not a table", assignment, parts[k]));
+    key += parts[k] + ".";
   }
   table->insert_or_assign(parts.back(), *parsed.get("v"));
+  return key + parts.back();
 }
 
 } // namespace hf

@@ -65,13 +65,14 @@ void read_contact(TomlReader& c, SceneSpec& s) {
   k.choice.tangential = tangential == "none"               ? TangentialKind::none
                         : tangential == "linear_nohistory" ? TangentialKind::linear_nohistory
                                                            : TangentialKind::linear_history;
-  if (k.choice.tangential != TangentialKind::none) {
+  if (k.choice.tangential != TangentialKind::none)
     k.mu = c.number("mu", Range::non_negative());
-    k.tangential_damping_ratio =
-        c.number_or("tangential_damping_ratio", 0.5, Range::non_negative());
-  }
-  if (k.choice.tangential == TangentialKind::linear_history)
-    k.k_t_ratio = c.number_or("k_t_ratio", 2.0 / 7.0, Range::positive());
+  else
+    k.mu = c.number_or("mu", 0.0, Range::non_negative());
+  k.tangential_damping_ratio = c.number_or("tangential_damping_ratio", 0.5, Range::non_negative());
+  // Read whatever the law, so that switching laws with --set keeps a scene valid;
+  // only linear_history uses it.
+  k.k_t_ratio = c.number_or("k_t_ratio", 2.0 / 7.0, Range::positive());
   c.finish();
 }
 
@@ -98,9 +99,10 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
     throw InputError(fmt::format("{}:{}: TOML syntax: {}", path, e.source().begin.line,
                                  e.description()));
   }
-  for (const auto& o : overrides) apply_override(root, o);
+  TomlReader::Origins origins;
+  for (const auto& o : overrides) origins[apply_override(root, o)] = "--set " + o;
 
-  TomlReader top(root, "", path);
+  TomlReader top(root, "", path, &origins);
   if (auto scene = top.table("scene")) {
     s.name = scene->string_or("name", "");
     s.seed = static_cast<std::uint64_t>(scene->integer_or("seed", 1, 0, INT64_MAX));

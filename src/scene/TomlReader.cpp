@@ -30,8 +30,9 @@ std::string Range::text() const {
                      hi_open || std::isinf(hi) ? ")" : "]");
 }
 
-TomlReader::TomlReader(const toml::table& table, std::string prefix, std::string file)
-    : m_table(&table), m_prefix(std::move(prefix)), m_file(std::move(file)) {}
+TomlReader::TomlReader(const toml::table& table, std::string prefix, std::string file,
+                       const Origins* origins)
+    : m_table(&table), m_prefix(std::move(prefix)), m_file(std::move(file)), m_origins(origins) {}
 
 std::string TomlReader::location_of(const toml::node& node) const {
   const auto& src = node.source();
@@ -41,6 +42,10 @@ std::string TomlReader::location_of(const toml::node& node) const {
 }
 
 std::string TomlReader::location(std::string_view key) const {
+  if (m_origins) {
+    const auto it = m_origins->find(m_prefix + std::string(key));
+    if (it != m_origins->end()) return it->second;
+  }
   if (const toml::node* n = m_table->get(key)) return location_of(*n);
   return location_of(*m_table);
 }
@@ -145,7 +150,7 @@ std::optional<TomlReader> TomlReader::table(std::string_view key) {
   const toml::node* n = m_table->get(key);
   if (!n) return std::nullopt;
   if (!n->is_table()) fail(key, "expected a table");
-  return TomlReader(*n->as_table(), m_prefix + std::string(key) + ".", m_file);
+  return TomlReader(*n->as_table(), m_prefix + std::string(key) + ".", m_file, m_origins);
 }
 
 std::vector<TomlReader> TomlReader::tables(std::string_view key) {
@@ -158,7 +163,7 @@ std::vector<TomlReader> TomlReader::tables(std::string_view key) {
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = (*a)[i].as_table();
     if (!t) fail(key, fmt::format("expected an array of tables ([[{}]])", key));
-    out.emplace_back(*t, fmt::format("{}{}[{}].", m_prefix, key, i), m_file);
+    out.emplace_back(*t, fmt::format("{}{}[{}].", m_prefix, key, i), m_file, m_origins);
   }
   return out;
 }

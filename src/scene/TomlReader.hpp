@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -27,7 +28,11 @@ struct Range {
 class TomlReader {
 public:
   // prefix: the dotted path of this table, e.g. "contact." or "walls[2]."
-  TomlReader(const toml::table& table, std::string prefix, std::string file);
+  // origins: keys set on the command line ("contact.mu" -> "--set contact.mu=0.3"),
+  // so that their errors name the override instead of the file.
+  using Origins = std::map<std::string, std::string, std::less<>>;
+  TomlReader(const toml::table& table, std::string prefix, std::string file,
+             const Origins* origins = nullptr);
 
   bool has(std::string_view key) const { return m_table->contains(key); }
   double number(std::string_view key, const Range& range);
@@ -55,6 +60,7 @@ private:
   std::string location_of(const toml::node& node) const;
   const toml::table* m_table;
   std::string m_prefix, m_file;
+  const Origins* m_origins;
   std::set<std::string, std::less<>> m_used;
 };
 

@@ -1,0 +1,54 @@
+#include "support/TestSupport.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace hf::test {
+
+std::string scene_path(const std::string& name) {
+  return std::string(HEAPFLOW_SOURCE_DIR) + "/scenes/" + name + ".toml";
+}
+
+nlohmann::json run(const std::string& scene, const std::vector<std::string>& sets, int threads,
+                   std::int64_t steps) {
+  RunOptions o;
+  o.scene = scene_path(scene);
+  o.sets = sets;
+  o.threads = threads;
+  o.steps = steps;
+  o.progress = false;
+  return run_scene(o);
+}
+
+BuiltScene build_scene(const std::string& scene, const std::vector<std::string>& sets) {
+  return build(load_scene(scene_path(scene), sets));
+}
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+} // namespace
+
+CommandResult heapflow(const std::string& args) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("hf_cmd_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "out").string(), err = (dir / "err").string();
+  const std::string cmd =
+      std::string(HEAPFLOW_BINARY) + " " + args + " > " + out + " 2> " + err + " < /dev/null";
+  const int status = std::system(cmd.c_str());
+  CommandResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out),
+                  slurp(err)};
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+} // namespace hf::test

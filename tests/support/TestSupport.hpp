@@ -1,0 +1,23 @@
+#pragma once
+#include "app/RunCommand.hpp"
+#include "scene/Build.hpp"
+
+#include <string>
+#include <vector>
+
+namespace hf::test {
+
+std::string scene_path(const std::string& name); // scenes/<name>.toml
+// Runs a scene in-process with overrides; returns summary.json's content.
+nlohmann::json run(const std::string& scene, const std::vector<std::string>& sets = {},
+                   int threads = 0, std::int64_t steps = 0);
+BuiltScene build_scene(const std::string& scene, const std::vector<std::string>& sets = {});
+
+struct CommandResult {
+  int exit_code;
+  std::string out, err;
+};
+// Runs the heapflow binary with arguments (shell-quoted by the caller).
+CommandResult heapflow(const std::string& args);
+
+} // namespace hf::test
