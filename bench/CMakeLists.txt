@@ -1,1 +1,3 @@
-
+add_executable(bench_dense_bed bench_dense_bed.cpp)
+target_link_libraries(bench_dense_bed PRIVATE hf_scene)
+target_compile_definitions(bench_dense_bed PRIVATE HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

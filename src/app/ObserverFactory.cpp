@@ -16,7 +16,8 @@ std::vector<std::unique_ptr<Observer>> make_observers(const ObserveSpec& spec) {
                                                           spec.wall_collision->second));
   if (spec.speed_ratio) out.push_back(std::make_unique<SpeedRatioObserver>(*spec.speed_ratio));
   if (spec.settle_box)
-    out.push_back(std::make_unique<SettleObserver>(spec.settle_box->first, spec.settle_box->second));
+    out.push_back(
+        std::make_unique<SettleObserver>(spec.settle_box->first, spec.settle_box->second));
   return out;
 }
 

@@ -31,7 +31,8 @@ void Progress::finish(std::int64_t done) {
 }
 
 void Progress::print(std::int64_t done, bool final_line) {
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
   const double rate = elapsed > 0 ? done / elapsed : 0;
   const double eta = rate > 0 ? (m_total - done) / rate : 0;
   const int e = static_cast<int>(eta);

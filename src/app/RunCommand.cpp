@@ -25,9 +25,11 @@ nlohmann::json run_scene(const RunOptions& o) {
   if (!o.out.empty()) std::filesystem::create_directories(o.out);
 
   auto observers = make_observers(spec.observe);
-  for (auto& ob : observers) ob->observe(sim);
+  for (auto& ob : observers)
+    ob->observe(sim);
   std::vector<std::int64_t> next_due;
-  for (auto& ob : observers) next_due.push_back(std::min(ob->interval(), total));
+  for (auto& ob : observers)
+    next_due.push_back(std::min(ob->interval(), total));
 
   Progress progress(total, sim.dt(), o.progress);
   const auto start = std::chrono::steady_clock::now();
@@ -35,7 +37,8 @@ nlohmann::json run_scene(const RunOptions& o) {
   constexpr std::int64_t progress_chunk = 500;
   while (done < total) {
     std::int64_t until = std::min(total, done + progress_chunk);
-    for (auto d : next_due) until = std::min(until, std::max(d, done + 1));
+    for (auto d : next_due)
+      until = std::min(until, std::max(d, done + 1));
     sim.step(until - done);
     done = until;
     for (std::size_t k = 0; k < observers.size(); ++k)
@@ -46,13 +49,16 @@ nlohmann::json run_scene(const RunOptions& o) {
       }
     progress.update(done);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.finish(done);
 
   nlohmann::json observables = nlohmann::json::object();
   Results results;
-  for (auto& ob : observers) ob->results(sim, results);
-  for (const auto& [k, v] : results) observables[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  for (auto& ob : observers)
+    ob->results(sim, results);
+  for (const auto& [k, v] : results)
+    observables[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 
   nlohmann::json j;
   j["scene"] = spec.name;
@@ -65,7 +71,8 @@ nlohmann::json run_scene(const RunOptions& o) {
   j["simulated_time_s"] = sim.time();
   j["wall_seconds"] = wall;
   j["particle_steps_per_second"] =
-      wall > 0 ? static_cast<double>(sim.particles().size()) * static_cast<double>(done) / wall : 0.0;
+      wall > 0 ? static_cast<double>(sim.particles().size()) * static_cast<double>(done) / wall
+               : 0.0;
   j["threads"] = omp_get_max_threads();
   j["neighbor_rebuilds"] = sim.rebuild_count();
   j["contact_law"] = sim.contact().law_name();
@@ -97,8 +104,8 @@ nlohmann::json scene_info(const std::string& scene, const std::vector<std::strin
   }
   j["m_eff_pair_min_kg"] = d.m_eff_pair_min;
   j["m_eff_wall_min_kg"] = d.m_eff_wall_min;
-  j["stiffest_contact"] = {{"m_eff_kg", d.m_eff_stiffest}, {"gamma_n_kg_per_s", d.c_n_stiffest},
-                           {"t_c_s", d.t_c}};
+  j["stiffest_contact"] = {
+      {"m_eff_kg", d.m_eff_stiffest}, {"gamma_n_kg_per_s", d.c_n_stiffest}, {"t_c_s", d.t_c}};
   j["t_c_s"] = d.t_c;
   j["dt_s"] = d.dt;
   j["steps_per_collision"] = d.t_c / d.dt;
@@ -117,32 +124,38 @@ nlohmann::json scene_info(const std::string& scene, const std::vector<std::strin
 }
 
 std::string format_info(const nlohmann::json& j) {
-  std::string out = fmt::format("scene {}: {} particles ({} frozen), radii {:.4g} to {:.4g} m, {} walls\n",
-                                j["scene"].get<std::string>(), j["particles"].get<std::size_t>(),
-                                j["frozen"].get<std::size_t>(), j["radius_min_m"].get<double>(),
-                                j["radius_max_m"].get<double>(), j["walls"].get<std::size_t>());
+  std::string out =
+      fmt::format("scene {}: {} particles ({} frozen), radii {:.4g} to {:.4g} m, {} walls\n",
+                  j["scene"].get<std::string>(), j["particles"].get<std::size_t>(),
+                  j["frozen"].get<std::size_t>(), j["radius_min_m"].get<double>(),
+                  j["radius_max_m"].get<double>(), j["walls"].get<std::size_t>());
   out += fmt::format("contact law: {}; k_n = {:.6g} N/m", j["contact_law"].get<std::string>(),
                      j["k_n_n_per_m"].get<double>());
   if (j.contains("restitution"))
     out += fmt::format(", e = {:.6g} -> damping ratio {:.6g}\n", j["restitution"].get<double>(),
                        j["damping_ratio"].get<double>());
   else
-    out += fmt::format(", gamma_n = {:.6g} 1/s (c_n = gamma_n m*)\n", j["gamma_n_per_s"].get<double>());
+    out += fmt::format(", gamma_n = {:.6g} 1/s (c_n = gamma_n m*)\n",
+                       j["gamma_n_per_s"].get<double>());
   const auto& sc = j["stiffest_contact"];
-  out += fmt::format("effective masses: smallest pair {:.6g} kg, smallest on a wall/frozen grain {:.6g} kg\n",
-                     j["m_eff_pair_min_kg"].get<double>(), j["m_eff_wall_min_kg"].get<double>());
+  out += fmt::format(
+      "effective masses: smallest pair {:.6g} kg, smallest on a wall/frozen grain {:.6g} kg\n",
+      j["m_eff_pair_min_kg"].get<double>(), j["m_eff_wall_min_kg"].get<double>());
   out += fmt::format("stiffest contact: m* = {:.6g} kg, gamma_n = {:.6g} kg/s, t_c = {:.6g} s\n",
                      sc["m_eff_kg"].get<double>(), sc["gamma_n_kg_per_s"].get<double>(),
                      sc["t_c_s"].get<double>());
-  out += fmt::format("time step: dt = {:.6g} s = t_c / {:.4g}; {} steps = {:.6g} s; skin {:.4g} m\n",
-                     j["dt_s"].get<double>(), j["steps_per_collision"].get<double>(),
-                     j["steps"].get<std::int64_t>(), j["simulated_time_s"].get<double>(),
-                     j["skin_m"].get<double>());
+  out +=
+      fmt::format("time step: dt = {:.6g} s = t_c / {:.4g}; {} steps = {:.6g} s; skin {:.4g} m\n",
+                  j["dt_s"].get<double>(), j["steps_per_collision"].get<double>(),
+                  j["steps"].get<std::int64_t>(), j["simulated_time_s"].get<double>(),
+                  j["skin_m"].get<double>());
   out += "passes, in order, every step:\n";
   int k = 1;
-  for (const auto& p : j["passes"]) out += fmt::format("  {}. {}\n", k++, p.get<std::string>());
+  for (const auto& p : j["passes"])
+    out += fmt::format("  {}. {}\n", k++, p.get<std::string>());
   out += "observers:";
-  for (const auto& o : j["observers"]) out += " " + o.get<std::string>();
+  for (const auto& o : j["observers"])
+    out += " " + o.get<std::string>();
   if (j["observers"].empty()) out += " none";
   out += "\n";
   return out;

@@ -14,7 +14,9 @@ int main(int argc, char** argv) {
 
   hf::RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "Run a scene and write DIR/summary.json");
-  run_cmd->add_option("scene", run.scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("scene", run.scene, "Scene file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run_cmd->add_option("--out", run.out, "Output directory (default: runs/<scene name>)");
   run_cmd->add_option("--set", run.sets, "Override a scene key, e.g. --set contact.mu=0.3")
       ->type_name("KEY=VALUE");
@@ -30,7 +32,9 @@ int main(int argc, char** argv) {
   bool info_json = false;
   auto* info_cmd = app.add_subcommand(
       "info", "Print what a scene resolves to (t_c, dt, damping, masses, passes) without running");
-  info_cmd->add_option("scene", info_scene, "Scene file (TOML)")->required()->check(CLI::ExistingFile);
+  info_cmd->add_option("scene", info_scene, "Scene file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   info_cmd->add_option("--set", info_sets, "Override a scene key")->type_name("KEY=VALUE");
   info_cmd->add_flag("--json", info_json, "Print JSON");
 

@@ -102,9 +102,11 @@ private:
         double* h = nullptr;
         if constexpr (H > 0) h = &m_pair_history[std::size_t(k) * H];
         if (rsq >= sum_r * sum_r) {
-          for (int q = 0; q < B; ++q) b[q] = 0.0;
+          for (int q = 0; q < B; ++q)
+            b[q] = 0.0;
           if constexpr (H > 0)
-            for (int q = 0; q < H; ++q) h[q] = 0.0; // a broken contact forgets its history
+            for (int q = 0; q < H; ++q)
+              h[q] = 0.0; // a broken contact forgets its history
           continue;
         }
         const double r = std::sqrt(rsq);
@@ -226,13 +228,14 @@ private:
     for (std::uint32_t c = wl.row_start[i]; c < wl.row_start[i + 1]; ++c) {
       const Plane& p = planes[wl.wall[c]];
       const double nx = p.normal.x(), ny = p.normal.y(), nz = p.normal.z();
-      const double d = (s.x[i] - p.point.x()) * nx + (s.y[i] - p.point.y()) * ny +
-                       (s.z[i] - p.point.z()) * nz;
+      const double d =
+          (s.x[i] - p.point.x()) * nx + (s.y[i] - p.point.y()) * ny + (s.z[i] - p.point.z()) * nz;
       double* h = nullptr;
       if constexpr (H > 0) h = &m_wall_history[std::size_t(c) * H];
       if (d >= ri) {
         if constexpr (H > 0)
-          for (int q = 0; q < H; ++q) h[q] = 0.0;
+          for (int q = 0; q < H; ++q)
+            h[q] = 0.0;
         continue;
       }
       ContactGeom g;

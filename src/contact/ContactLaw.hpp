@@ -54,8 +54,7 @@ struct ContactLaw {
       out.gz = g.nx * ty - g.ny * tx;
     }
     if constexpr (Rolling::enabled) {
-      Rolling::torque(g, p.rolling, fn, history + Tangential::history_size, out.rx, out.ry,
-                      out.rz);
+      Rolling::torque(g, p.rolling, fn, history + Tangential::history_size, out.rx, out.ry, out.rz);
     }
   }
 };

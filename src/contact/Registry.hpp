@@ -35,8 +35,8 @@ std::unique_ptr<ContactPass> make_contact_pass(const ContactChoice& choice,
                                                bool walls);
 
 // Per tangential model (one translation unit each, so they compile in parallel).
-std::unique_ptr<ContactPass> make_pass_no_tangential(const ContactChoice&,
-                                                     const ContactParameters&, bool, bool);
+std::unique_ptr<ContactPass> make_pass_no_tangential(const ContactChoice&, const ContactParameters&,
+                                                     bool, bool);
 std::unique_ptr<ContactPass> make_pass_coulomb_viscous(const ContactChoice&,
                                                        const ContactParameters&, bool, bool);
 std::unique_ptr<ContactPass> make_pass_cundall_strack(const ContactChoice&,

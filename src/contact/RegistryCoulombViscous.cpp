@@ -3,8 +3,8 @@
 
 namespace hf {
 std::unique_ptr<ContactPass> make_pass_coulomb_viscous(const ContactChoice& c,
-                                                       const ContactParameters& p,
-                                                       bool periodic, bool walls) {
+                                                       const ContactParameters& p, bool periodic,
+                                                       bool walls) {
   return registry_detail::dispatch<TangentialCoulombViscous>(
       c, p, periodic, walls, [](TangentialCoulombViscous::Params& t, const ContactParameters& q) {
         t.mu = q.mu;

@@ -37,7 +37,9 @@ double clipped_restitution_from_damping_ratio(double zeta) {
   return -clipped(zeta).velocity;
 }
 
-double clipped_restitution_min() { return clipped_restitution_from_damping_ratio(0.999); }
+double clipped_restitution_min() {
+  return clipped_restitution_from_damping_ratio(0.999);
+}
 
 double clipped_damping_ratio_from_restitution(double e) {
   if (e >= 1.0) return 0.0;

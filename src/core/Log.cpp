@@ -6,8 +6,12 @@ namespace hf::log {
 namespace {
 Level g_level = Level::info;
 }
-void set_level(Level level) { g_level = level; }
-Level level() { return g_level; }
+void set_level(Level level) {
+  g_level = level;
+}
+Level level() {
+  return g_level;
+}
 void write(Level at, std::string_view text) {
   if (static_cast<int>(at) > static_cast<int>(g_level)) return;
   std::fwrite(text.data(), 1, text.size(), stderr);

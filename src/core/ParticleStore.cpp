@@ -20,7 +20,8 @@ std::int64_t ParticleStore::add(const ParticleInit& p) {
   wx.push_back(w.x());
   wy.push_back(w.y());
   wz.push_back(w.z());
-  for (auto* f : {&fx, &fy, &fz, &tx, &ty, &tz}) f->push_back(0.0);
+  for (auto* f : {&fx, &fy, &fz, &tx, &ty, &tz})
+    f->push_back(0.0);
   radius.push_back(p.radius);
   mass.push_back(m);
   // A frozen grain has infinite mass: the integrator then leaves it where it is
@@ -39,7 +40,8 @@ std::int64_t ParticleStore::add(const ParticleInit& p) {
 namespace {
 template <typename T> void apply(std::vector<T>& a, const std::vector<std::uint32_t>& new_to_old) {
   std::vector<T> out(a.size());
-  for (std::size_t k = 0; k < a.size(); ++k) out[k] = a[new_to_old[k]];
+  for (std::size_t k = 0; k < a.size(); ++k)
+    out[k] = a[new_to_old[k]];
   a.swap(out);
 }
 } // namespace
@@ -51,7 +53,8 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& new_to_old) {
   apply(material, new_to_old);
   apply(state, new_to_old);
   apply(id, new_to_old);
-  for (std::size_t k = 0; k < id.size(); ++k) m_index_of_id[id[k]] = static_cast<std::int64_t>(k);
+  for (std::size_t k = 0; k < id.size(); ++k)
+    m_index_of_id[id[k]] = static_cast<std::int64_t>(k);
 }
 
 std::int64_t ParticleStore::index_of(std::int64_t stable_id) const {
@@ -61,7 +64,8 @@ std::int64_t ParticleStore::index_of(std::int64_t stable_id) const {
 
 std::size_t ParticleStore::count_free() const {
   std::size_t n = 0;
-  for (auto s : state) n += s == ParticleState::free;
+  for (auto s : state)
+    n += s == ParticleState::free;
   return n;
 }
 

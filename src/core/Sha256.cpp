@@ -16,7 +16,9 @@ Sha256::Sha256() : m_impl(std::make_unique<Impl>()) {
     throw std::runtime_error("OpenSSL: cannot initialise SHA-256");
 }
 
-Sha256::~Sha256() { EVP_MD_CTX_free(m_impl->ctx); }
+Sha256::~Sha256() {
+  EVP_MD_CTX_free(m_impl->ctx);
+}
 
 void Sha256::update(const void* data, std::size_t bytes) {
   EVP_DigestUpdate(m_impl->ctx, data, bytes);

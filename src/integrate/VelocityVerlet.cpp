@@ -4,9 +4,8 @@
 
 namespace hf {
 
-double verlet_first_half(ParticleStore& s, double dt, bool rotation,
-                         const std::vector<double>& rx, const std::vector<double>& ry,
-                         const std::vector<double>& rz) {
+double verlet_first_half(ParticleStore& s, double dt, bool rotation, const std::vector<double>& rx,
+                         const std::vector<double>& ry, const std::vector<double>& rz) {
   const std::size_t n = s.size();
   const double half = 0.5 * dt;
   double worst = 0;

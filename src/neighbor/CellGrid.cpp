@@ -54,11 +54,14 @@ void CellGrid::bin(const ParticleStore& s, double cell_size, const PeriodicBox& 
   // Counting sort: particles of a cell stay in increasing index order, so the
   // grid (and everything built from it) is the same for any thread count.
   m_cell_start.assign(ncells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++m_cell_start[m_cell_of[i] + 1];
-  for (std::size_t c = 0; c < ncells; ++c) m_cell_start[c + 1] += m_cell_start[c];
+  for (std::size_t i = 0; i < n; ++i)
+    ++m_cell_start[m_cell_of[i] + 1];
+  for (std::size_t c = 0; c < ncells; ++c)
+    m_cell_start[c + 1] += m_cell_start[c];
   m_order.resize(n);
   std::vector<std::uint32_t> fill(m_cell_start.begin(), m_cell_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) m_order[fill[m_cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    m_order[fill[m_cell_of[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 std::array<int, 3> CellGrid::coords(std::uint32_t cell) const {

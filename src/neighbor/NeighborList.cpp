@@ -11,11 +11,13 @@ void wrap_periodic(ParticleStore& s, const PeriodicBox& box) {
   const std::size_t n = s.size();
   if (box.periodic_x) {
     const double lx = box.length_x();
-    for (std::size_t i = 0; i < n; ++i) s.x[i] -= lx * std::floor((s.x[i] - box.x_lo) / lx);
+    for (std::size_t i = 0; i < n; ++i)
+      s.x[i] -= lx * std::floor((s.x[i] - box.x_lo) / lx);
   }
   if (box.periodic_y) {
     const double ly = box.length_y();
-    for (std::size_t i = 0; i < n; ++i) s.y[i] -= ly * std::floor((s.y[i] - box.y_lo) / ly);
+    for (std::size_t i = 0; i < n; ++i)
+      s.y[i] -= ly * std::floor((s.y[i] - box.y_lo) / ly);
   }
 }
 
@@ -107,7 +109,8 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
     }
   }
   out.row_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) out.row_start[i + 1] = out.row_start[i] + row_count[i];
+  for (std::size_t i = 0; i < n; ++i)
+    out.row_start[i + 1] = out.row_start[i] + row_count[i];
   const std::size_t pairs = out.row_start[n];
   out.partner.resize(pairs);
   out.shift_x.resize(box.any() ? pairs : 0);
@@ -124,8 +127,10 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
   }
   // Reverse index, filled in increasing pair order.
   out.rev_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < pairs; ++k) ++out.rev_start[out.partner[k] + 1];
-  for (std::size_t j = 0; j < n; ++j) out.rev_start[j + 1] += out.rev_start[j];
+  for (std::size_t k = 0; k < pairs; ++k)
+    ++out.rev_start[out.partner[k] + 1];
+  for (std::size_t j = 0; j < n; ++j)
+    out.rev_start[j + 1] += out.rev_start[j];
   out.rev_pair.resize(pairs);
   std::vector<std::uint32_t> fill(out.rev_start.begin(), out.rev_start.end() - 1);
   for (std::size_t k = 0; k < pairs; ++k)

@@ -55,11 +55,14 @@ void PairCollisionObserver::observe(const Simulation& sim) {
   if (i < 0 || j < 0) return;
   const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
   const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-  const double vn = ((s.vx[i] - s.vx[j]) * dx + (s.vy[i] - s.vy[j]) * dy + (s.vz[i] - s.vz[j]) * dz) / r;
+  const double vn =
+      ((s.vx[i] - s.vx[j]) * dx + (s.vy[i] - s.vy[j]) * dy + (s.vz[i] - s.vz[j]) * dz) / r;
   m_timer.sample(sim.time(), r - s.radius[i] - s.radius[j], vn);
 }
 
-void PairCollisionObserver::results(const Simulation&, Results& out) const { report(m_timer, out); }
+void PairCollisionObserver::results(const Simulation&, Results& out) const {
+  report(m_timer, out);
+}
 
 void WallCollisionObserver::observe(const Simulation& sim) {
   const ParticleStore& s = sim.particles();
@@ -71,6 +74,8 @@ void WallCollisionObserver::observe(const Simulation& sim) {
   m_timer.sample(sim.time(), (p - w.point).dot(w.normal) - s.radius[i], v.dot(w.normal));
 }
 
-void WallCollisionObserver::results(const Simulation&, Results& out) const { report(m_timer, out); }
+void WallCollisionObserver::results(const Simulation&, Results& out) const {
+  report(m_timer, out);
+}
 
 } // namespace hf

@@ -7,7 +7,8 @@ namespace hf {
 
 void SettleObserver::results(const Simulation& sim, Results& out) const {
   const ParticleStore& s = sim.particles();
-  double max_speed = 0, kinetic = 0, fastest_z = 0, fastest_x = 0, fastest_y = 0, top = -std::numeric_limits<double>::infinity();
+  double max_speed = 0, kinetic = 0, fastest_z = 0, fastest_x = 0, fastest_y = 0,
+         top = -std::numeric_limits<double>::infinity();
   std::size_t outside = 0, nonfinite = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];

@@ -18,8 +18,8 @@ std::uint16_t material_index(const SceneSpec& s, const std::string& name, const 
                              const std::string& key) {
   for (std::size_t k = 0; k < s.materials.size(); ++k)
     if (s.materials[k].name == name) return static_cast<std::uint16_t>(k);
-  throw InputError(fmt::format("{}: {}: material \"{}\" is not defined in [[materials]]", where,
-                               key, name));
+  throw InputError(
+      fmt::format("{}: {}: material \"{}\" is not defined in [[materials]]", where, key, name));
 }
 
 void add_fill(const SceneSpec& s, std::size_t index, const FillSpec& f, Random& rng,
@@ -49,7 +49,8 @@ void add_fill(const SceneSpec& s, std::size_t index, const FillSpec& f, Random& 
                                      (iz + 0.5) * a + rng.uniform(-room, room));
     p.velocity = f.velocity;
     if (f.velocity_jitter > 0)
-      for (int d = 0; d < 3; ++d) p.velocity[d] += rng.uniform(-f.velocity_jitter, f.velocity_jitter);
+      for (int d = 0; d < 3; ++d)
+        p.velocity[d] += rng.uniform(-f.velocity_jitter, f.velocity_jitter);
     p.density = s.materials[mat].density;
     p.material = mat;
     p.state = f.frozen ? ParticleState::frozen : ParticleState::free;
@@ -91,7 +92,8 @@ BuiltScene build(const SceneSpec& s) {
     store.add(p);
   }
   Random rng(s.seed);
-  for (std::size_t k = 0; k < s.fills.size(); ++k) add_fill(s, k, s.fills[k], rng, store);
+  for (std::size_t k = 0; k < s.fills.size(); ++k)
+    add_fill(s, k, s.fills[k], rng, store);
   check_inside_walls(s, store);
 
   DerivedQuantities d;
@@ -100,7 +102,8 @@ BuiltScene build(const SceneSpec& s) {
   d.r_min = *std::min_element(store.radius.begin(), store.radius.end());
   d.r_max = *std::max_element(store.radius.begin(), store.radius.end());
   double r_mean = 0;
-  for (double r : store.radius) r_mean += r;
+  for (double r : store.radius)
+    r_mean += r;
   r_mean /= static_cast<double>(store.size());
 
   // Contact parameters.
@@ -163,8 +166,8 @@ BuiltScene build(const SceneSpec& s) {
     }
   }
   d.dt = choose_time_step(d.t_c, s.time_step, s.file.c_str());
-  d.steps = s.steps > 0 ? s.steps
-                        : static_cast<std::int64_t>(std::ceil(s.duration / d.dt * (1 - 1e-12)));
+  d.steps =
+      s.steps > 0 ? s.steps : static_cast<std::int64_t>(std::ceil(s.duration / d.dt * (1 - 1e-12)));
   d.skin = s.skin ? *s.skin : 0.15 * 2.0 * r_mean;
 
   setup.box.periodic_x = s.periodic_x;

@@ -17,7 +17,7 @@ struct DerivedQuantities {
   double gamma_n = 0;        // [1/s] (mass-scaled damping)
   double dt = 0;             // [s]
   std::int64_t steps = 0;
-  double skin = 0;           // [m]
+  double skin = 0;             // [m]
   double r_min = 0, r_max = 0; // [m]
   std::size_t particles = 0, frozen = 0;
 };

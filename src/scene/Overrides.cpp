@@ -52,8 +52,7 @@ std::string apply_override(toml::table& scene, const std::string& assignment) {
       continue;
     }
     table = next->as_table();
-    if (!table)
-      throw InputError(fmt::format("--set {}: {} is not a table", assignment, parts[k]));
+    if (!table) throw InputError(fmt::format("--set {}: {} is not a table", assignment, parts[k]));
     key += parts[k] + ".";
   }
   table->insert_or_assign(parts.back(), *parsed.get("v"));

@@ -18,13 +18,15 @@ constexpr std::int64_t kMaxCount = 100'000'000;
 
 void read_time(TomlReader& t, SceneSpec& s) {
   const bool by_duration = t.has("duration"), by_steps = t.has("steps");
-  if (by_duration == by_steps) t.fail("duration", "give exactly one of time.duration and time.steps");
+  if (by_duration == by_steps)
+    t.fail("duration", "give exactly one of time.duration and time.steps");
   if (by_duration) s.duration = t.number("duration", Range::positive());
   if (by_steps) s.steps = t.integer("steps", 1, std::int64_t(1) << 50);
   if (t.has("dt") && t.has("steps_per_collision"))
     t.fail("dt", "give at most one of time.dt and time.steps_per_collision");
   s.time_step.dt = t.number_or("dt", 0.0, Range::positive());
-  s.time_step.steps_per_collision = t.number_or("steps_per_collision", 50.0, {1, 1e9, false, false});
+  s.time_step.steps_per_collision =
+      t.number_or("steps_per_collision", 50.0, {1, 1e9, false, false});
   s.time_step.allow_coarse_dt = t.boolean_or("allow_coarse_dt", false);
   t.finish();
 }
@@ -96,11 +98,12 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
   try {
     root = toml::parse(s.text, path);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: TOML syntax: {}", path, e.source().begin.line,
-                                 e.description()));
+    throw InputError(
+        fmt::format("{}:{}: TOML syntax: {}", path, e.source().begin.line, e.description()));
   }
   TomlReader::Origins origins;
-  for (const auto& o : overrides) origins[apply_override(root, o)] = "--set " + o;
+  for (const auto& o : overrides)
+    origins[apply_override(root, o)] = "--set " + o;
 
   TomlReader top(root, "", path, &origins);
   if (auto scene = top.table("scene")) {
@@ -117,8 +120,7 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
   auto time = top.table("time");
   if (!time) top.fail("time", "missing (required): [time] with duration or steps");
   read_time(*time, s);
-  if (auto g = top.table("gravity"))
-    read_gravity(*g, s);
+  if (auto g = top.table("gravity")) read_gravity(*g, s);
 
   auto materials = top.tables("materials");
   if (materials.empty()) top.fail("materials", "missing (required): at least one [[materials]]");
@@ -126,7 +128,8 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
     MaterialSpec spec;
     spec.name = m.string("name");
     for (const auto& other : s.materials)
-      if (other.name == spec.name) m.fail("name", fmt::format("material \"{}\" is defined twice", spec.name));
+      if (other.name == spec.name)
+        m.fail("name", fmt::format("material \"{}\" is defined twice", spec.name));
     spec.density = m.number("density", Range::positive());
     m.finish();
     s.materials.push_back(spec);

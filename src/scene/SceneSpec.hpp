@@ -20,11 +20,11 @@ struct MaterialSpec {
 
 struct ContactSpec {
   ContactChoice choice;
-  double k_n = 0;                     // [N/m]
-  std::optional<double> restitution;  // e, converted to a damping ratio
-  std::optional<double> gamma_n;      // [1/s], c_n = gamma_n m*
-  double mu = 0.5;                    // [-]
-  double k_t_ratio = 2.0 / 7.0;       // k_t = k_t_ratio k_n [-]
+  double k_n = 0;                        // [N/m]
+  std::optional<double> restitution;     // e, converted to a damping ratio
+  std::optional<double> gamma_n;         // [1/s], c_n = gamma_n m*
+  double mu = 0.5;                       // [-]
+  double k_t_ratio = 2.0 / 7.0;          // k_t = k_t_ratio k_n [-]
   double tangential_damping_ratio = 0.5; // c_t = ratio c_n [-]
 };
 
@@ -43,10 +43,10 @@ struct FillSpec {
   std::string material;
   std::int64_t count = 0;
   Vec3 region_min{0, 0, 0}, region_max{0, 0, 0}; // [m]
-  double radius = 0;                              // mean radius [m]
-  double polydispersity = 0;                      // radii uniform in R (1 +- p) [-]
-  Vec3 velocity{0, 0, 0};                         // [m/s]
-  double velocity_jitter = 0;                     // random velocity components in +-this [m/s]
+  double radius = 0;                             // mean radius [m]
+  double polydispersity = 0;                     // radii uniform in R (1 +- p) [-]
+  Vec3 velocity{0, 0, 0};                        // [m/s]
+  double velocity_jitter = 0;                    // random velocity components in +-this [m/s]
   bool frozen = false;
   std::string where;
 };
@@ -63,13 +63,13 @@ struct SceneSpec {
   std::string text; // the scene file as read, for provenance
   std::string name;
   std::uint64_t seed = 1;
-  double duration = 0;              // [s]; 0 when steps is given
-  std::int64_t steps = 0;           // 0 when duration is given
+  double duration = 0;    // [s]; 0 when steps is given
+  std::int64_t steps = 0; // 0 when duration is given
   TimeStepPolicy time_step;
-  Vec3 gravity{0, 0, 0};            // [m/s^2]
+  Vec3 gravity{0, 0, 0}; // [m/s^2]
   std::vector<MaterialSpec> materials;
   ContactSpec contact;
-  std::optional<double> skin;       // [m]
+  std::optional<double> skin; // [m]
   int sort_every = 20;
   bool periodic_x = false, periodic_y = false;
   double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0; // periodic box [m]

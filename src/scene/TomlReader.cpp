@@ -25,7 +25,9 @@ bool Range::contains(double v) const {
 }
 
 std::string Range::text() const {
-  const auto bound = [](double b) { return std::isinf(b) ? std::string("inf") : fmt::format("{}", b); };
+  const auto bound = [](double b) {
+    return std::isinf(b) ? std::string("inf") : fmt::format("{}", b);
+  };
   return fmt::format("{}{}, {}{}", lo_open || std::isinf(lo) ? "(" : "[", bound(lo), bound(hi),
                      hi_open || std::isinf(hi) ? ")" : "]");
 }
@@ -102,10 +104,12 @@ std::string TomlReader::string(std::string_view key, const std::vector<std::stri
   std::string v = n.value<std::string>().value();
   if (!allowed.empty()) {
     bool ok = false;
-    for (const auto& a : allowed) ok = ok || a == v;
+    for (const auto& a : allowed)
+      ok = ok || a == v;
     if (!ok) {
       std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+      for (const auto& a : allowed)
+        list += (list.empty() ? "\"" : ", \"") + a + "\"";
       fail(key, fmt::format("\"{}\" is not one of {}", v, list));
     }
   }
@@ -122,8 +126,7 @@ std::vector<double> TomlReader::numbers(std::string_view key, std::size_t count,
                                         const Range& range) {
   const toml::node& n = need(key);
   const toml::array* a = n.as_array();
-  if (!a || a->size() != count)
-    fail(key, fmt::format("expected an array of {} numbers", count));
+  if (!a || a->size() != count) fail(key, fmt::format("expected an array of {} numbers", count));
   std::vector<double> out;
   for (const auto& e : *a) {
     if (!e.is_number()) fail(key, fmt::format("expected an array of {} numbers", count));

@@ -10,8 +10,8 @@ namespace hf {
 
 Simulation::Simulation(SimulationSetup setup)
     : m_store(std::move(setup.particles)), m_walls(std::move(setup.walls)),
-      m_gravity(setup.gravity), m_dt(setup.dt), m_skin(setup.skin),
-      m_sort_every(setup.sort_every), m_box(setup.box), m_contact(std::move(setup.contact)) {
+      m_gravity(setup.gravity), m_dt(setup.dt), m_skin(setup.skin), m_sort_every(setup.sort_every),
+      m_box(setup.box), m_contact(std::move(setup.contact)) {
   m_rotation = m_contact->produces_torque();
   rebuild_neighbors();
   compute_forces();
@@ -20,7 +20,8 @@ Simulation::Simulation(SimulationSetup setup)
 namespace {
 double max_radius(const ParticleStore& s) {
   double r = 0;
-  for (double q : s.radius) r = std::max(r, q);
+  for (double q : s.radius)
+    r = std::max(r, q);
   return r;
 }
 
@@ -81,7 +82,8 @@ std::vector<std::string> Simulation::passes() const {
                                                    std::to_string(m_sort_every) + " rebuilds"
                                              : "") +
                 (m_box.any() ? ", periodic wrap" : "") + (m_walls.empty() ? "" : ", wall list"));
-  for (auto& p : m_contact->passes()) out.push_back(p);
+  for (auto& p : m_contact->passes())
+    out.push_back(p);
   out.push_back(std::string("velocity Verlet, second half (translation") +
                 (m_rotation ? " + rotation)" : ")"));
   return out;
@@ -106,9 +108,10 @@ std::string Simulation::state_sha256() const {
 std::size_t Simulation::memory_bytes() const {
   const auto& s = m_store;
   std::size_t b = 0;
-  for (const auto* a : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.wx, &s.wy, &s.wz, &s.fx, &s.fy,
-                        &s.fz, &s.tx, &s.ty, &s.tz, &s.radius, &s.mass, &s.inv_mass,
-                        &s.inv_inertia, &m_ref_x, &m_ref_y, &m_ref_z})
+  for (const auto* a :
+       {&s.x,    &s.y,        &s.z,           &s.vx,    &s.vy,    &s.vz,   &s.wx, &s.wy,
+        &s.wz,   &s.fx,       &s.fy,          &s.fz,    &s.tx,    &s.ty,   &s.tz, &s.radius,
+        &s.mass, &s.inv_mass, &s.inv_inertia, &m_ref_x, &m_ref_y, &m_ref_z})
     b += a->capacity() * sizeof(double);
   b += s.material.capacity() * 2 + s.state.capacity() + s.id.capacity() * 8 + s.size() * 8;
   b += (m_pairs.row_start.capacity() + m_pairs.partner.capacity() + m_pairs.rev_start.capacity() +

@@ -11,7 +11,9 @@
 namespace hf {
 namespace {
 
-std::string dir() { return std::string(HEAPFLOW_SOURCE_DIR) + "/tests/scenes"; }
+std::string dir() {
+  return std::string(HEAPFLOW_SOURCE_DIR) + "/tests/scenes";
+}
 
 std::vector<std::string> bad_scenes() {
   std::vector<std::string> out;
@@ -28,7 +30,9 @@ TEST(BadScenes, TheTemplateItselfRuns) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
-TEST(BadScenes, AtLeastTwelve) { EXPECT_GE(bad_scenes().size(), 12u); }
+TEST(BadScenes, AtLeastTwelve) {
+  EXPECT_GE(bad_scenes().size(), 12u);
+}
 
 class BadScene : public ::testing::TestWithParam<std::string> {};
 
@@ -45,7 +49,8 @@ TEST_P(BadScene, GivesOneLineErrorAndExitCode2) {
     EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_EQ(r.err.rfind("error: " + file + ":", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find(expect), std::string::npos) << "expected \"" << expect << "\" in " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos)
+        << "expected \"" << expect << "\" in " << r.err;
   }
 }
 

@@ -18,13 +18,15 @@ TEST(CommandLine, HelpListsTheCommands) {
 TEST(CommandLine, InfoListsExactlyThePassesThatRun) {
   const auto pair = test::heapflow("info " + test::scene_path("binary_collision"));
   EXPECT_EQ(pair.exit_code, 0) << pair.err;
-  EXPECT_NE(pair.out.find("pair contacts [hooke + restitution + none]"), std::string::npos) << pair.out;
+  EXPECT_NE(pair.out.find("pair contacts [hooke + restitution + none]"), std::string::npos)
+      << pair.out;
   EXPECT_EQ(pair.out.find("wall contacts"), std::string::npos) << "no walls in this scene";
   EXPECT_EQ(pair.out.find("torques"), std::string::npos) << "frictionless: no torque";
   EXPECT_NE(pair.out.find("translation)"), std::string::npos);
 
   const auto wall = test::heapflow("info " + test::scene_path("slide_to_roll"));
-  EXPECT_NE(wall.out.find("wall contacts [hooke + restitution + linear_history]"), std::string::npos);
+  EXPECT_NE(wall.out.find("wall contacts [hooke + restitution + linear_history]"),
+            std::string::npos);
   EXPECT_NE(wall.out.find("translation + rotation"), std::string::npos);
 }
 
@@ -58,8 +60,9 @@ TEST(CommandLine, BadOverrideIsAOneLineError) {
   const auto r = test::heapflow("run " + test::scene_path("wall_bounce") +
                                 " --out /tmp/hf_cli_bad --set contact.restitution=2");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("error: --set contact.restitution=2: contact.restitution: 2 is out of range"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("error: --set contact.restitution=2: contact.restitution: 2 is out of range"),
+      std::string::npos)
       << r.err;
 }
 

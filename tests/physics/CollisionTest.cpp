@@ -4,8 +4,8 @@
 // impact speeds; and at 50 steps per collision, the band LAMMPS and LIGGGHTS give.
 #include "support/TestSupport.hpp"
 
-#include <gtest/gtest.h>
 #include <fmt/core.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
@@ -92,8 +92,8 @@ std::vector<std::string> placement(const CollisionCase& s, double speed, double 
 struct Measured {
   double e, t_c;
 };
-Measured collide(const CollisionCase& s, std::vector<std::string> sets, double speed, double t_c_guess,
-                 double gap) {
+Measured collide(const CollisionCase& s, std::vector<std::string> sets, double speed,
+                 double t_c_guess, double gap) {
   auto more = placement(s, speed, gap, t_c_guess);
   sets.insert(sets.end(), more.begin(), more.end());
   const auto summary = test::run(s.scene, sets);
@@ -114,7 +114,9 @@ void expect_fine(const CollisionCase& s, const std::vector<std::string>& sets, d
   }
 }
 
-double zeta_of(double e) { return -std::log(e) / std::sqrt(pi * pi + std::log(e) * std::log(e)); }
+double zeta_of(double e) {
+  return -std::log(e) / std::sqrt(pi * pi + std::log(e) * std::log(e));
+}
 
 class OneMillimetre : public ::testing::TestWithParam<CollisionCase> {};
 
@@ -144,13 +146,15 @@ TEST(CoarseStep, WallBounceMatchesTheBinaryCollisionAtEveryPhase) {
   const double dt_pair = pair.t_c_unclipped() / 50, dt_wall = wall.t_c_unclipped() / 50;
   for (int phase = 0; phase < 10; ++phase) {
     const double gap = 0.2e-3 + phase / 10.0 * dt_pair * 1.0;
-    const Measured p = collide(kBinary, {"time.steps_per_collision=50"}, 1.0, pair.t_c_unclipped(), gap);
+    const Measured p =
+        collide(kBinary, {"time.steps_per_collision=50"}, 1.0, pair.t_c_unclipped(), gap);
     const Measured w = collide(kWall, {"time.steps_per_collision=50"}, 1.0, wall.t_c_unclipped(),
                                gap * dt_wall / dt_pair);
     EXPECT_NEAR(w.e, p.e, 1e-6) << "phase " << phase;
-    EXPECT_NEAR(w.t_c / wall.t_c_unclipped(), p.t_c / pair.t_c_unclipped(), 1e-6) << "phase " << phase;
-    std::printf("t_c/50, phase %.1f: e = %.5f (pair) %.5f (wall), t_c/t_c_an = %.4f\n", phase / 10.0,
-                p.e, w.e, p.t_c / pair.t_c_unclipped());
+    EXPECT_NEAR(w.t_c / wall.t_c_unclipped(), p.t_c / pair.t_c_unclipped(), 1e-6)
+        << "phase " << phase;
+    std::printf("t_c/50, phase %.1f: e = %.5f (pair) %.5f (wall), t_c/t_c_an = %.4f\n",
+                phase / 10.0, p.e, w.e, p.t_c / pair.t_c_unclipped());
   }
 }
 
@@ -167,10 +171,10 @@ TEST(CoarseStep, BinaryCollisionMatchesLammpsDigitForDigit) {
   for (int k = 0; k < 5; ++k) {
     const double shift = 0.2 * k * dt * 1.0;
     const auto summary = test::run(
-        "binary_collision",
-        {"time.steps_per_collision=50", fmt::format("particles.0.position=[{:.17g}, 0, 0]", -0.0006 - shift),
-         "particles.1.position=[0.0006, 0, 0]",
-         fmt::format("time.duration={:.17g}", 0.2e-3 + 3 * c.t_c_unclipped())});
+        "binary_collision", {"time.steps_per_collision=50",
+                             fmt::format("particles.0.position=[{:.17g}, 0, 0]", -0.0006 - shift),
+                             "particles.1.position=[0.0006, 0, 0]",
+                             fmt::format("time.duration={:.17g}", 0.2e-3 + 3 * c.t_c_unclipped())});
     const double e = summary["observables"]["restitution"].get<double>();
     const double t = summary["observables"]["contact_duration_s"].get<double>();
     EXPECT_NEAR(e, lammps_e[k], 1e-4) << "phase " << 0.2 * k;
@@ -184,7 +188,7 @@ TEST_P(OneMillimetre, ClippedLawWithE04DampingGivesPublishedE) {
   const CollisionCase& s = GetParam();
   const Contact c{1e4, s.m_eff(), zeta_of(0.4)};
   const CollisionCase as_gamma{s.wall ? "silbert_wall_bounce" : "silbert_binary_collision", s.wall,
-                       s.radius, s.density, s.gap};
+                               s.radius, s.density, s.gap};
   const double gamma_n = 2 * c.zeta * c.omega0();
   for (double speed : {1.0, 0.1}) {
     const Measured m = collide(as_gamma,
@@ -205,7 +209,7 @@ TEST_P(SilbertSet, Unclipped) {
   const CollisionCase& s = GetParam();
   const double omega0 = std::sqrt(2e5 / s.m_eff());
   const Contact c{2e5, s.m_eff(), 25.0 / omega0}; // eta = gamma_n / 2
-  if (!s.wall) { // the note's published values for the pair
+  if (!s.wall) {                                  // the note's published values for the pair
     EXPECT_NEAR(c.t_c_unclipped(), 4.9712e-3, 1e-7);
     EXPECT_NEAR(c.e_unclipped(), 0.88313, 1e-5);
   }

@@ -14,11 +14,13 @@ namespace {
 
 // An oblique collision: particle 0 comes from +x, offset in y, so the
 // tangential spring loads.
-const std::vector<std::string> kOblique = {
-    "contact.tangential=linear_history",      "contact.mu=0.5",
-    "neighbor.sort_every=1",                  "particles.0.position=[0.000505, 0.0003, 0]",
-    "particles.0.velocity=[-0.5, 0, 0]",      "particles.1.position=[-0.000505, 0, 0]",
-    "particles.1.velocity=[0.5, 0, 0]"};
+const std::vector<std::string> kOblique = {"contact.tangential=linear_history",
+                                           "contact.mu=0.5",
+                                           "neighbor.sort_every=1",
+                                           "particles.0.position=[0.000505, 0.0003, 0]",
+                                           "particles.0.velocity=[-0.5, 0, 0]",
+                                           "particles.1.position=[-0.000505, 0, 0]",
+                                           "particles.1.velocity=[0.5, 0, 0]"};
 
 double max_abs_history(const ContactPass& c) {
   std::ostringstream out;

@@ -20,8 +20,8 @@ TEST_P(SlideToRoll, EndsRollingAtFiveSevenths) {
 TEST_P(SlideToRoll, StillSlidingBeforeTheRollingTime) {
   // At half of t = 2 v0 / (7 mu g) = 0.097 s it must still slip: this shows
   // the 5/7 above comes from friction acting over time, not from a shortcut.
-  const auto s = test::run("slide_to_roll",
-                           {"contact.tangential=" + GetParam(), "time.duration=0.0485"});
+  const auto s =
+      test::run("slide_to_roll", {"contact.tangential=" + GetParam(), "time.duration=0.0485"});
   EXPECT_GT(s["observables"]["final_slip_ratio"].get<double>(), 0.2);
 }
 

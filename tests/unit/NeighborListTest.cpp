@@ -1,8 +1,8 @@
 // The Verlet list holds exactly the pairs closer than R_i + R_j + skin, each
 // once, with the right periodic image: checked against a brute-force search.
+#include "neighbor/NeighborList.hpp"
 #include "core/Random.hpp"
 #include "neighbor/CellGrid.hpp"
-#include "neighbor/NeighborList.hpp"
 
 #include <gtest/gtest.h>
 
@@ -79,8 +79,14 @@ void check(bool px, bool py) {
 
 } // namespace
 
-TEST(NeighborList, OpenBoxMatchesBruteForce) { check(false, false); }
-TEST(NeighborList, PeriodicXMatchesBruteForce) { check(true, false); }
-TEST(NeighborList, PeriodicXYMatchesBruteForce) { check(true, true); }
+TEST(NeighborList, OpenBoxMatchesBruteForce) {
+  check(false, false);
+}
+TEST(NeighborList, PeriodicXMatchesBruteForce) {
+  check(true, false);
+}
+TEST(NeighborList, PeriodicXYMatchesBruteForce) {
+  check(true, true);
+}
 
 } // namespace hf

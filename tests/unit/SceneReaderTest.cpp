@@ -19,9 +19,12 @@ std::string error_of(const std::function<void()>& f) {
 } // namespace
 
 TEST(TomlReader, OutOfRangeNamesFileLineKeyAndRange) {
-  toml::table t = toml::parse(std::string_view("a = 1\nrestitution = 1.5\n"), std::string_view("x.toml"));
+  toml::table t =
+      toml::parse(std::string_view("a = 1\nrestitution = 1.5\n"), std::string_view("x.toml"));
   TomlReader r(t, "contact.", "x.toml");
-  EXPECT_EQ(error_of([&] { r.number("restitution", {0, 1, true, false}); }),
+  EXPECT_EQ(error_of([&] {
+              r.number("restitution", {0, 1, true, false});
+            }),
             "x.toml:2: contact.restitution: 1.5 is out of range, allowed (0, 1]");
 }
 

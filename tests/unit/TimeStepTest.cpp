@@ -1,5 +1,5 @@
-#include "core/Error.hpp"
 #include "integrate/TimeStep.hpp"
+#include "core/Error.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,154 @@
+// Dense-bed throughput: a settled bed of 20,000 polydisperse grains
+// (scenes/bench_bed.toml: hooke + linear_history, mu = 0.5, dt = t_c/50),
+// timed on 1 and 2 threads; then the time per particle-step for beds of
+// 1e3, 1e4 and 1e5 grains (cut from, or tiled side by side from, the settled
+// bed), which should stay flat if the step is O(N).
+//
+// Usage: bench_dense_bed [--steps N] [--settle-steps N]
+#include "contact/Registry.hpp"
+#include "contact/Restitution.hpp"
+#include "scene/Build.hpp"
+
+#include <fmt/core.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+using namespace hf;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// A fresh simulation of `store` with the scene's benchmark law and box walls
+// stretched to `length_x`.
+std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantities& d,
+                                     const ParticleStore& store, double length_x) {
+  SimulationSetup setup;
+  // Only positions, radii and masses carry over; the bed starts at rest.
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    ParticleInit p;
+    p.position = Vec3(store.x[i], store.y[i], store.z[i]);
+    p.radius = store.radius[i];
+    p.density = spec.materials[0].density;
+    setup.particles.add(p);
+  }
+  setup.walls = spec.walls;
+  for (auto& w : setup.walls)
+    if (w.name == "x_high") w.point.x() = length_x;
+  setup.gravity = spec.gravity;
+  setup.dt = d.dt;
+  setup.skin = d.skin;
+  setup.sort_every = spec.sort_every;
+  ContactParameters cp;
+  cp.k_n = spec.contact.k_n;
+  cp.zeta = damping_ratio_from_restitution(*spec.contact.restitution);
+  cp.mu = spec.contact.mu;
+  cp.k_t = spec.contact.k_t_ratio * spec.contact.k_n;
+  cp.tangential_damping_ratio = spec.contact.tangential_damping_ratio;
+  setup.contact = make_contact_pass(spec.contact.choice, cp, false, true);
+  return std::make_unique<Simulation>(std::move(setup));
+}
+
+double time_steps(Simulation& sim, std::int64_t steps, int threads) {
+  omp_set_num_threads(threads);
+  sim.step(200); // warm-up: caches, history
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.step(steps);
+  return seconds_since(t0);
+}
+
+// Keeps the grains with x below `cut`, or copies the bed `tiles` times along x.
+ParticleStore reshape(const ParticleStore& bed, double box_x, double cut, int tiles) {
+  ParticleStore out;
+  for (int t = 0; t < tiles; ++t)
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+      if (bed.x[i] > cut) continue;
+      ParticleInit p;
+      p.position = Vec3(bed.x[i] + t * box_x, bed.y[i], bed.z[i]);
+      p.radius = bed.radius[i];
+      p.density = bed.mass[i] / (4.0 / 3.0 * M_PI * std::pow(bed.radius[i], 3));
+      out.add(p);
+    }
+  return out;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  std::int64_t steps = 5000, settle_steps = 60000;
+  for (int k = 1; k + 1 < argc; k += 2) {
+    if (!std::strcmp(argv[k], "--steps")) steps = std::stoll(argv[k + 1]);
+    if (!std::strcmp(argv[k], "--settle-steps")) settle_steps = std::stoll(argv[k + 1]);
+  }
+  const std::string scene = std::string(HEAPFLOW_SOURCE_DIR) + "/scenes/bench_bed.toml";
+  const SceneSpec spec = load_scene(scene);
+  const BuiltScene bench = build(spec);
+
+  // Pour and settle with contacts 100x softer (t_c 10x longer, so 10x fewer
+  // steps per simulated second) and strong damping; not timed.
+  fmt::print("settling {} grains ({} steps, k_n = 100 N/m, e = 0.1) ...\n", bench.derived.particles,
+             settle_steps);
+  const SceneSpec soft = load_scene(scene, {"contact.k_n=100", "contact.restitution=0.1"});
+  BuiltScene settle = build(soft);
+  omp_set_num_threads(omp_get_num_procs());
+  const auto t_settle = std::chrono::steady_clock::now();
+  settle.sim->step(settle_steps);
+  double vmax = 0, top = 0;
+  const ParticleStore& bed = settle.sim->particles();
+  for (std::size_t i = 0; i < bed.size(); ++i) {
+    vmax = std::max(
+        vmax, std::sqrt(bed.vx[i] * bed.vx[i] + bed.vy[i] * bed.vy[i] + bed.vz[i] * bed.vz[i]));
+    top = std::max(top, bed.z[i]);
+  }
+  fmt::print("settled in {:.1f} s: bed top {:.1f} mm, largest speed {:.3g} m/s\n\n",
+             seconds_since(t_settle), top * 1e3, vmax);
+
+  auto sim = with_law(spec, bench.derived, bed, 0.04);
+  sim->step(2000); // let the stiffer contacts relax to their own overlaps
+  const std::size_t n = sim->particles().size();
+  std::size_t contacts = 0;
+  {
+    const ParticleStore& s = sim->particles();
+    const PairList& pl = sim->pairs();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
+        const std::uint32_t j = pl.partner[k];
+        const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+        contacts += std::sqrt(dx * dx + dy * dy + dz * dz) < s.radius[i] + s.radius[j];
+      }
+  }
+  fmt::print("dense bed: {} grains, {:.2f} pair contacts per grain, dt = {:.4g} s = t_c/{:.0f}, "
+             "memory {:.0f} bytes/grain\n",
+             n, static_cast<double>(contacts) / n, bench.derived.dt,
+             bench.derived.t_c / bench.derived.dt, static_cast<double>(sim->memory_bytes()) / n);
+  fmt::print("{:>8} {:>10} {:>10} {:>22}\n", "threads", "steps", "wall s", "particle-steps/s");
+  for (int threads : {1, 2}) {
+    auto run = with_law(spec, bench.derived, sim->particles(), 0.04);
+    const double wall = time_steps(*run, steps, threads);
+    fmt::print("{:>8} {:>10} {:>10.2f} {:>22.3e}\n", threads, steps, wall, n * steps / wall);
+  }
+
+  fmt::print("\nscaling (2 threads): time per particle-step\n");
+  fmt::print("{:>10} {:>10} {:>16}\n", "grains", "steps", "ns/particle-step");
+  const int threads = 2;
+  struct Size {
+    double cut;
+    int tiles;
+  };
+  for (const Size sz : {Size{0.002, 1}, Size{0.02, 1}, Size{0.04, 5}}) {
+    ParticleStore shaped = reshape(sim->particles(), 0.04, sz.cut, sz.tiles);
+    auto run = with_law(spec, bench.derived, shaped, sz.tiles > 1 ? 0.04 * sz.tiles : 0.04);
+    const std::size_t m = run->particles().size();
+    const std::int64_t k =
+        std::max<std::int64_t>(200, steps * 20000 / static_cast<std::int64_t>(m));
+    const double wall = time_steps(*run, k, threads);
+    fmt::print("{:>10} {:>10} {:>16.1f}\n", m, k, wall / (static_cast<double>(m) * k) * 1e9);
+  }
+  return 0;
+}
