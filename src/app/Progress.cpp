@@ -27,7 +27,8 @@ void Progress::update(std::int64_t done) {
 }
 
 void Progress::finish(std::int64_t done) {
-  if (m_enabled) print(done, true);
+  // Off a terminal the last decile line already said 100 %.
+  if (m_enabled && (m_tty || m_last_decile < 10)) print(done, true);
 }
 
 void Progress::print(std::int64_t done, bool final_line) {
