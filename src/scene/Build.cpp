@@ -186,12 +186,11 @@ BuiltScene build(const SceneSpec& s) {
           "(3 x (2 R_max + skin) = {:.4g} m)",
           s.file, axis == 0 ? 'x' : 'y', len, 3.0 * cell));
   }
-  for (const auto& obs : {s.observe.speed_ratio}) {
-    if (obs && (*obs < 0 || *obs >= static_cast<std::int64_t>(store.size())))
-      throw InputError(fmt::format("{}: observe.speed_ratio.particle: no particle {} (the scene "
-                                   "has {})",
-                                   s.file, *obs, store.size()));
-  }
+  if (const auto& id = s.observe.speed_ratio;
+      id && (*id < 0 || *id >= static_cast<std::int64_t>(store.size())))
+    throw InputError(fmt::format("{}: observe.speed_ratio.particle: no particle {} (the scene "
+                                 "has {})",
+                                 s.file, *id, store.size()));
   if (s.observe.pair_collision) {
     const auto [a, b] = *s.observe.pair_collision;
     const auto n = static_cast<std::int64_t>(store.size());
