@@ -4,10 +4,10 @@
 
 namespace hf {
 
-bool inside_walls(const std::vector<Plane>& walls, const Vec3& p, double margin) {
-  for (const Plane& w : walls)
-    if ((p - w.point).dot(w.normal) < margin) return false;
-  return true;
+int first_wall_behind(const std::vector<Plane>& walls, const Vec3& p) {
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (!((p - walls[k].point).dot(walls[k].normal) > 0)) return static_cast<int>(k);
+  return -1;
 }
 
 Vec3 unit_normal(const Vec3& n) {

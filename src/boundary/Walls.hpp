@@ -7,8 +7,9 @@
 
 namespace hf {
 
-// True if p lies on the inner side of every wall, by at least `margin` [m].
-bool inside_walls(const std::vector<Plane>& walls, const Vec3& p, double margin = 0.0);
+// Index of the first wall that p is not strictly inside of (distance <= 0
+// along its normal), or -1 if p is inside every wall.
+int first_wall_behind(const std::vector<Plane>& walls, const Vec3& p);
 
 // Returns the unit normal, or throws std::invalid_argument for a zero vector.
 Vec3 unit_normal(const Vec3& n);

@@ -9,7 +9,6 @@
 #include "contact/ContactPass.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <istream>
 #include <limits>
 #include <ostream>

@@ -61,8 +61,8 @@ void add_fill(const SceneSpec& s, std::size_t index, const FillSpec& f, Random& 
 void check_inside_walls(const SceneSpec& s, const ParticleStore& store) {
   for (std::size_t i = 0; i < store.size(); ++i) {
     const Vec3 p(store.x[i], store.y[i], store.z[i]);
-    for (const Plane& w : s.walls) {
-      if ((p - w.point).dot(w.normal) > 0) continue;
+    if (const int k = first_wall_behind(s.walls, p); k >= 0) {
+      const Plane& w = s.walls[k];
       const std::string where = i < s.particles.size() ? s.particles[i].where : s.file;
       throw InputError(fmt::format(
           "{}: walls: particle {} at ({:.4g}, {:.4g}, {:.4g}) m is behind wall \"{}\" (point "
