@@ -5,17 +5,23 @@ set(HF_TEST_DEFS
   HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HEAPFLOW_BINARY="$<TARGET_FILE:heapflow>")
 
-function(heapflow_test name)
+# Every test runs on one OpenMP thread: ctest -j runs tests side by side, and
+# two 2-thread runs sharing 2 cores spin in each other's barriers (measured: 8x
+# slower). Tests that compare thread counts live in parallel_tests, which asks
+# ctest for both cores (PROCESSORS 2) so nothing runs beside it.
+function(heapflow_test name processors)
   add_executable(${name} ${ARGN} support/TestSupport.cpp)
   target_link_libraries(${name} PRIVATE hf_app GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ${HF_TEST_DEFS})
   add_dependencies(${name} heapflow)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 PROCESSORS ${processors} ENVIRONMENT OMP_NUM_THREADS=1)
 endfunction()
 
-heapflow_test(unit_tests unit/RestitutionTest.cpp unit/NeighborListTest.cpp unit/SceneReaderTest.cpp
+heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp unit/SceneReaderTest.cpp
               unit/TimeStepTest.cpp)
-heapflow_test(physics_tests physics/CollisionTest.cpp physics/SlideToRollTest.cpp
+heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp
               physics/ConservationTest.cpp physics/HistoryTest.cpp physics/SettleBoxTest.cpp)
-heapflow_test(app_tests app/BadSceneTest.cpp app/CommandLineTest.cpp)
+heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp)
+heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)

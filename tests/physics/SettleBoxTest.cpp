@@ -29,14 +29,4 @@ TEST(SettleBox, DISABLED_LargestSpeedBelow1mmPerSecondAfterSettling) {
   EXPECT_LT(s["observables"]["max_speed_m_per_s"].get<double>(), 1e-3);
 }
 
-TEST(SettleBox, StateIsBitIdenticalForOneAndTwoThreads) {
-  // 20,000 steps of the pour: contacts, walls, rebuilds and spatial sorts.
-  const auto one = test::run("settle_box", {}, 1, 20000);
-  const auto two = test::run("settle_box", {}, 2, 20000);
-  EXPECT_EQ(one["threads"].get<int>(), 1);
-  EXPECT_EQ(two["threads"].get<int>(), 2);
-  EXPECT_GT(one["neighbor_rebuilds"].get<int>(), 10);
-  EXPECT_EQ(one["state_sha256"], two["state_sha256"]);
-}
-
 } // namespace hf
