@@ -18,7 +18,7 @@ heapflow_module(contact
           contact/RegistryCoulombViscous.cpp contact/RegistryCundallStrack.cpp
   DEPS hf_neighbor)
 heapflow_module(boundary
-  SOURCES boundary/Walls.cpp
+  SOURCES boundary/Walls.cpp boundary/Hopper.cpp boundary/Outlet.cpp boundary/RoughBase.cpp
   DEPS hf_contact)
 heapflow_module(integrate
   SOURCES integrate/VelocityVerlet.cpp integrate/TimeStep.cpp
@@ -27,11 +27,13 @@ heapflow_module(sim
   SOURCES sim/Simulation.cpp
   DEPS hf_integrate)
 heapflow_module(scene
-  SOURCES scene/SceneLoader.cpp scene/TomlReader.cpp scene/Build.cpp scene/Overrides.cpp
+  SOURCES scene/SceneLoader.cpp scene/TomlReader.cpp scene/Build.cpp scene/BuildChannel.cpp
+          scene/Overrides.cpp
   DEPS hf_sim
   PUBLIC_LIBS tomlplusplus::tomlplusplus)
 heapflow_module(observe
   SOURCES observe/CollisionObserver.cpp observe/SpeedRatioObserver.cpp observe/SettleObserver.cpp
+          observe/HeapObserver.cpp observe/OutflowObserver.cpp
   DEPS hf_sim)
 
 add_library(hf_app STATIC app/RunCommand.cpp app/ObserverFactory.cpp

@@ -22,6 +22,7 @@ endfunction()
 heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp unit/SceneReaderTest.cpp
               unit/TimeStepTest.cpp)
 heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp
-              physics/ConservationTest.cpp physics/HistoryTest.cpp physics/SettleBoxTest.cpp)
+              physics/ConservationTest.cpp physics/HistoryTest.cpp physics/SettleBoxTest.cpp
+              physics/RollingResistanceTest.cpp physics/HopperTest.cpp)
 heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp)
 heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)

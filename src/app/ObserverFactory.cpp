@@ -1,13 +1,52 @@
 #include "app/ObserverFactory.hpp"
 
 #include "observe/CollisionObserver.hpp"
+#include "observe/HeapObserver.hpp"
+#include "observe/OutflowObserver.hpp"
 #include "observe/SettleObserver.hpp"
 #include "observe/SpeedRatioObserver.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace hf {
 
-std::vector<std::unique_ptr<Observer>> make_observers(const ObserveSpec& spec) {
+namespace {
+std::int64_t steps_for(double every_s, double dt) {
+  return std::max<std::int64_t>(1, std::llround(every_s / dt));
+}
+} // namespace
+
+std::vector<std::unique_ptr<Observer>> make_observers(const SceneSpec& scene, const Simulation& sim,
+                                                      SeriesStore& series) {
+  const ObserveSpec& spec = scene.observe;
   std::vector<std::unique_ptr<Observer>> out;
+  if (spec.outflow_every_s)
+    out.push_back(
+        std::make_unique<OutflowObserver>(steps_for(*spec.outflow_every_s, sim.dt()), series));
+  if (spec.heap) {
+    const HeapObserveSpec& h = *spec.heap;
+    const double d = scene.hopper ? 2.0 * scene.hopper->radius
+                                  : (scene.rough_base ? 2.0 * scene.rough_base->radius : 0.0);
+    HeapParams p;
+    p.interval_steps = steps_for(h.every_s, sim.dt());
+    p.length = scene.channel->length;
+    p.width = scene.channel->width;
+    const Vec3& g = sim.gravity();
+    p.g = g.norm();
+    p.tilt = std::atan2(g.x(), -g.z()); // g = |g| (sin theta, 0, -cos theta)
+    p.diameter = d > 0 ? d : 1e-3;
+    p.z_base = scene.rough_base ? scene.rough_base->radius : 0.0;
+    p.static_speed = h.static_speed;
+    p.packing_fraction = h.packing_fraction;
+    p.bin_width = h.bin_width > 0 ? h.bin_width : 2.0 * p.diameter;
+    p.slice = h.slice > 0 ? h.slice : 0.5 * p.diameter;
+    p.flow_fraction = h.flow_fraction;
+    p.fit_x_min = h.fit_x_min;
+    p.fit_x_max = h.fit_x_max;
+    p.profile_height = h.profile_height > 0 ? h.profile_height : 30.0 * p.diameter;
+    out.push_back(std::make_unique<HeapObserver>(p, series));
+  }
   if (spec.pair_collision)
     out.push_back(std::make_unique<PairCollisionObserver>(spec.pair_collision->first,
                                                           spec.pair_collision->second));

@@ -24,7 +24,8 @@ nlohmann::json run_scene(const RunOptions& o) {
   const std::int64_t total = o.steps > 0 ? o.steps : built.derived.steps;
   if (!o.out.empty()) std::filesystem::create_directories(o.out);
 
-  auto observers = make_observers(spec.observe);
+  SeriesStore series;
+  auto observers = make_observers(spec, sim, series);
   for (auto& ob : observers)
     ob->observe(sim);
   std::vector<std::int64_t> next_due;
@@ -57,6 +58,12 @@ nlohmann::json run_scene(const RunOptions& o) {
   Results results;
   for (auto& ob : observers)
     ob->results(sim, results);
+  // Hopper and outlet totals: inserted, removed, m_out_kg, insertion_shortfall.
+  if (!sim.boundaries().empty()) {
+    for (const auto& c : sim.boundary_counters())
+      results.push_back(c);
+    results.emplace_back("present", static_cast<double>(sim.particles().count_free()));
+  }
   for (const auto& [k, v] : results)
     observables[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 
@@ -80,6 +87,12 @@ nlohmann::json run_scene(const RunOptions& o) {
   j["state_sha256"] = sim.state_sha256();
   j["observables"] = observables;
   if (!o.out.empty()) write_json_atomically(o.out + "/summary.json", j);
+  if (!o.out.empty() && !series.series().empty()) {
+    nlohmann::json sj;
+    for (const auto& [name, ser] : series.series())
+      sj[name] = {{"t_s", ser.t}, {"value", ser.value}};
+    write_json_atomically(o.out + "/series.json", sj);
+  }
   return j;
 }
 
@@ -93,7 +106,7 @@ nlohmann::json scene_info(const std::string& scene, const std::vector<std::strin
   j["frozen"] = d.frozen;
   j["radius_min_m"] = d.r_min;
   j["radius_max_m"] = d.r_max;
-  j["walls"] = spec.walls.size();
+  j["walls"] = built.sim->walls().size();
   j["contact_law"] = built.sim->contact().law_name();
   j["k_n_n_per_m"] = spec.contact.k_n;
   if (spec.contact.restitution) {
@@ -119,6 +132,8 @@ nlohmann::json scene_info(const std::string& scene, const std::vector<std::strin
   if (spec.observe.wall_collision) obs.push_back("wall_collision");
   if (spec.observe.speed_ratio) obs.push_back("speed_ratio");
   if (spec.observe.settle_box) obs.push_back("settle");
+  if (spec.observe.outflow_every_s) obs.push_back("outflow");
+  if (spec.observe.heap) obs.push_back("heap");
   j["observers"] = obs;
   return j;
 }

@@ -134,6 +134,8 @@ private:
           g.wrx = s.wx[i] - s.wx[j];
           g.wry = s.wy[i] - s.wy[j];
           g.wrz = s.wz[i] - s.wz[j];
+          g.r_eff = ri * s.radius[j] / (ri + s.radius[j]);
+          g.inv_inertia_sum = s.inv_inertia[i] + s.inv_inertia[j];
         }
         ContactForce f;
         Law::evaluate(g, m_params, h, f);
@@ -256,6 +258,8 @@ private:
         g.wrx = s.wx[i];
         g.wry = s.wy[i];
         g.wrz = s.wz[i];
+        g.r_eff = ri;
+        g.inv_inertia_sum = s.inv_inertia[i];
       }
       ContactForce f;
       Law::evaluate(g, m_params, h, f);

@@ -37,5 +37,8 @@ std::string to_string(TangentialKind k) {
   }
   return "?";
 }
+std::string to_string(RollingKind k) {
+  return k == RollingKind::none ? "none" : "constant_torque";
+}
 
 } // namespace hf

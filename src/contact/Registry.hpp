@@ -10,11 +10,13 @@ namespace hf {
 
 enum class DampingKind { restitution, mass_scaled };
 enum class TangentialKind { none, linear_nohistory, linear_history };
+enum class RollingKind { none, constant_torque };
 
 struct ContactChoice {
   bool clip_normal = false;
   DampingKind damping = DampingKind::restitution;
   TangentialKind tangential = TangentialKind::none;
+  RollingKind rolling = RollingKind::none;
 };
 
 // Resolved SI parameters of the one contact law a scene uses.
@@ -25,6 +27,7 @@ struct ContactParameters {
   double mu = 0;                         // friction coefficient [-]
   double k_t = 0;                        // tangential stiffness [N/m], linear_history
   double tangential_damping_ratio = 0.5; // c_t / c_n [-]
+  double mu_r = 0;                       // rolling friction coefficient [-], constant_torque
 };
 
 // Normal damping coefficient c_n [kg/s] for a contact of reduced mass m_eff.
@@ -44,5 +47,6 @@ std::unique_ptr<ContactPass> make_pass_cundall_strack(const ContactChoice&,
 
 std::string to_string(DampingKind k);
 std::string to_string(TangentialKind k);
+std::string to_string(RollingKind k);
 
 } // namespace hf

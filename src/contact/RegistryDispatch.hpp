@@ -6,6 +6,7 @@
 #include "contact/damping/DampingMassScaled.hpp"
 #include "contact/damping/DampingRestitution.hpp"
 #include "contact/normal/NormalHooke.hpp"
+#include "contact/rolling/RollingConstantTorque.hpp"
 
 #include <cmath>
 
@@ -34,18 +35,24 @@ std::unique_ptr<ContactPass> with_geometry(const typename Law::Params& p, bool p
 template <class Tangential, class SetTangential>
 std::unique_ptr<ContactPass> dispatch(const ContactChoice& c, const ContactParameters& p,
                                       bool periodic, bool walls, SetTangential set) {
-  auto build = [&]<class Normal, class Damping>() {
-    using Law = ContactLaw<Normal, Damping, Tangential>;
+  auto build = [&]<class Normal, class Damping, class Rolling>() {
+    using Law = ContactLaw<Normal, Damping, Tangential, Rolling>;
     auto params = base_params<Law>(p);
     set(params.tangential, p);
+    if constexpr (Rolling::enabled) params.rolling.mu_r = p.mu_r;
     return with_geometry<Law>(params, periodic, walls);
+  };
+  auto with_rolling = [&]<class Normal, class Damping>() {
+    if (c.rolling == RollingKind::constant_torque)
+      return build.template operator()<Normal, Damping, RollingConstantTorque>();
+    return build.template operator()<Normal, Damping, RollingNone>();
   };
   const bool restitution = c.damping == DampingKind::restitution;
   if (c.clip_normal)
-    return restitution ? build.template operator()<NormalHookeClipped, DampingRestitution>()
-                       : build.template operator()<NormalHookeClipped, DampingMassScaled>();
-  return restitution ? build.template operator()<NormalHooke, DampingRestitution>()
-                     : build.template operator()<NormalHooke, DampingMassScaled>();
+    return restitution ? with_rolling.template operator()<NormalHookeClipped, DampingRestitution>()
+                       : with_rolling.template operator()<NormalHookeClipped, DampingMassScaled>();
+  return restitution ? with_rolling.template operator()<NormalHooke, DampingRestitution>()
+                     : with_rolling.template operator()<NormalHooke, DampingMassScaled>();
 }
 
 } // namespace hf::registry_detail

@@ -39,14 +39,16 @@ std::int64_t ParticleStore::add(const ParticleInit& p) {
 
 namespace {
 template <typename T> void apply(std::vector<T>& a, const std::vector<std::uint32_t>& new_to_old) {
-  std::vector<T> out(a.size());
-  for (std::size_t k = 0; k < a.size(); ++k)
+  std::vector<T> out(new_to_old.size());
+  for (std::size_t k = 0; k < out.size(); ++k)
     out[k] = a[new_to_old[k]];
   a.swap(out);
 }
 } // namespace
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& new_to_old) {
+  for (std::int64_t old_id : id)
+    m_index_of_id[old_id] = -1; // removed unless listed
   for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
                   &mass, &inv_mass, &inv_inertia})
     apply(*a, new_to_old);

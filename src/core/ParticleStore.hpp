@@ -41,7 +41,8 @@ struct ParticleStore {
   std::size_t size() const { return x.size(); }
   // Adds a particle and returns its stable id (ids count up from 0).
   std::int64_t add(const ParticleInit& p);
-  // Reorders every array: new index k holds what was at new_to_old[k].
+  // Reorders every array: new index k holds what was at new_to_old[k]. A
+  // particle not listed is removed (its id is never reused).
   void permute(const std::vector<std::uint32_t>& new_to_old);
   // Index of a stable id, or -1 if absent.
   std::int64_t index_of(std::int64_t stable_id) const;

@@ -14,6 +14,7 @@ public:
   double uniform() { return static_cast<double>(m_engine() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   std::mt19937_64& engine() { return m_engine; }
+  const std::mt19937_64& engine_const() const { return m_engine; }
 
 private:
   std::mt19937_64 m_engine;

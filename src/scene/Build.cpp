@@ -4,12 +4,14 @@
 #include "contact/Restitution.hpp"
 #include "core/Error.hpp"
 #include "core/Random.hpp"
+#include "scene/BuildChannel.hpp"
 
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace hf {
 namespace {
@@ -58,11 +60,15 @@ void add_fill(const SceneSpec& s, std::size_t index, const FillSpec& f, Random& 
   }
 }
 
-void check_inside_walls(const SceneSpec& s, const ParticleStore& store) {
+// Free grains must start inside every wall (frozen ones, like the rough base,
+// may sit in a wall).
+void check_inside_walls(const SceneSpec& s, const std::vector<Plane>& walls,
+                        const ParticleStore& store) {
   for (std::size_t i = 0; i < store.size(); ++i) {
+    if (store.state[i] == ParticleState::frozen) continue;
     const Vec3 p(store.x[i], store.y[i], store.z[i]);
-    if (const int k = first_wall_behind(s.walls, p); k >= 0) {
-      const Plane& w = s.walls[k];
+    if (const int k = first_wall_behind(walls, p); k >= 0) {
+      const Plane& w = walls[k];
       const std::string where = i < s.particles.size() ? s.particles[i].where : s.file;
       throw InputError(fmt::format(
           "{}: walls: particle {} at ({:.4g}, {:.4g}, {:.4g}) m is behind wall \"{}\" (point "
@@ -94,17 +100,27 @@ BuiltScene build(const SceneSpec& s) {
   Random rng(s.seed);
   for (std::size_t k = 0; k < s.fills.size(); ++k)
     add_fill(s, k, s.fills[k], rng, store);
-  check_inside_walls(s, store);
+  add_rough_base(s, store);
+  const std::vector<Plane> walls = scene_walls(s);
+  check_inside_walls(s, walls, store);
+  const auto [r_hopper_min, r_hopper_max] = hopper_radius_range(s);
 
   DerivedQuantities d;
   d.particles = store.size();
   d.frozen = store.size() - store.count_free();
-  d.r_min = *std::min_element(store.radius.begin(), store.radius.end());
-  d.r_max = *std::max_element(store.radius.begin(), store.radius.end());
-  double r_mean = 0;
-  for (double r : store.radius)
-    r_mean += r;
-  r_mean /= static_cast<double>(store.size());
+  // Radii present now and those the hopper will insert.
+  d.r_min = std::numeric_limits<double>::infinity();
+  double r_sum = 0;
+  for (double r : store.radius) {
+    d.r_min = std::min(d.r_min, r);
+    d.r_max = std::max(d.r_max, r);
+    r_sum += r;
+  }
+  if (s.hopper) {
+    d.r_min = std::min(d.r_min, r_hopper_min);
+    d.r_max = std::max(d.r_max, r_hopper_max);
+  }
+  const double r_mean = s.hopper ? s.hopper->radius : r_sum / static_cast<double>(store.size());
 
   // Contact parameters.
   const ContactSpec& cs = s.contact;
@@ -113,6 +129,7 @@ BuiltScene build(const SceneSpec& s) {
   cp.mu = cs.mu;
   cp.k_t = cs.k_t_ratio * cs.k_n;
   cp.tangential_damping_ratio = cs.tangential_damping_ratio;
+  cp.mu_r = cs.mu_rolling;
   if (cs.choice.damping == DampingKind::restitution) {
     const double e = *cs.restitution;
     if (cs.choice.clip_normal) {
@@ -136,13 +153,24 @@ BuiltScene build(const SceneSpec& s) {
   std::vector<double> free_masses;
   for (std::size_t i = 0; i < store.size(); ++i)
     if (store.state[i] == ParticleState::free) free_masses.push_back(store.mass[i]);
+  if (s.hopper) {
+    // The lightest grain the hopper can insert, twice (it may meet another).
+    const double r = r_hopper_min;
+    const double rho = s.materials[0].density;
+    double rho_h = rho;
+    for (const auto& m : s.materials)
+      if (m.name == s.hopper->material) rho_h = m.density;
+    const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * rho_h;
+    free_masses.push_back(m);
+    free_masses.push_back(m);
+  }
   std::sort(free_masses.begin(), free_masses.end());
   std::vector<double> candidates;
   if (free_masses.size() >= 2) {
     d.m_eff_pair_min = free_masses[0] * free_masses[1] / (free_masses[0] + free_masses[1]);
     candidates.push_back(d.m_eff_pair_min);
   }
-  if (!free_masses.empty() && (!s.walls.empty() || d.frozen > 0)) {
+  if (!free_masses.empty() && (!walls.empty() || d.frozen > 0)) {
     d.m_eff_wall_min = free_masses[0];
     candidates.push_back(d.m_eff_wall_min);
   }
@@ -204,12 +232,15 @@ BuiltScene build(const SceneSpec& s) {
     throw InputError(fmt::format("{}: observe.wall_collision.particle: no particle {}", s.file,
                                  s.observe.wall_collision->first));
 
-  setup.walls = s.walls;
+  setup.walls = walls;
+  setup.boundaries = make_boundaries(s);
+  setup.boundary_every = s.boundary_every;
+  setup.r_max_hint = d.r_max;
   setup.gravity = s.gravity;
   setup.dt = d.dt;
   setup.skin = d.skin;
   setup.sort_every = s.sort_every;
-  setup.contact = make_contact_pass(cs.choice, cp, setup.box.any(), !s.walls.empty());
+  setup.contact = make_contact_pass(cs.choice, cp, setup.box.any(), !walls.empty());
   BuiltScene out;
   out.derived = d;
   out.sim = std::make_unique<Simulation>(std::move(setup));

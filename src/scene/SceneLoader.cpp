@@ -28,6 +28,7 @@ void read_time(TomlReader& t, SceneSpec& s) {
   s.time_step.steps_per_collision =
       t.number_or("steps_per_collision", 50.0, {1, 1e9, false, false});
   s.time_step.allow_coarse_dt = t.boolean_or("allow_coarse_dt", false);
+  s.boundary_every = static_cast<int>(t.integer_or("boundary_every", 100, 1, 1'000'000));
   t.finish();
 }
 
@@ -75,7 +76,82 @@ void read_contact(TomlReader& c, SceneSpec& s) {
   // Read whatever the law, so that switching laws with --set keeps a scene valid;
   // only linear_history uses it.
   k.k_t_ratio = c.number_or("k_t_ratio", 2.0 / 7.0, Range::positive());
+  const std::string rolling = c.string_or("rolling", "none", {"none", "constant_torque"});
+  k.choice.rolling = rolling == "none" ? RollingKind::none : RollingKind::constant_torque;
+  if (k.choice.rolling != RollingKind::none)
+    k.mu_rolling = c.number("mu_rolling", Range::non_negative());
+  else
+    k.mu_rolling = c.number_or("mu_rolling", 0.0, Range::non_negative());
   c.finish();
+}
+
+Vec3 read_box(TomlReader& t, std::string_view lo_key, std::string_view hi_key, Vec3& hi) {
+  const Vec3 lo = t.vec3(lo_key);
+  hi = t.vec3(hi_key);
+  for (int d = 0; d < 3; ++d)
+    if (!(hi[d] > lo[d])) t.fail(hi_key, fmt::format("must be above {} in x, y and z", lo_key));
+  return lo;
+}
+
+// [channel], [rough_base], [hopper], [outlet]: each present only when named.
+void read_channel(TomlReader& top, SceneSpec& s) {
+  if (auto c = top.table("channel")) {
+    ChannelSpec ch;
+    ch.length = c->number("length", Range::positive());
+    ch.width = c->number("width", Range::positive());
+    ch.base = c->boolean_or("base", true);
+    ch.side_walls = c->boolean_or("side_walls", true);
+    ch.end_wall = c->boolean_or("end_wall", true);
+    c->finish();
+    s.channel = ch;
+  }
+  if (auto r = top.table("rough_base")) {
+    if (!s.channel) r->fail("radius", "[rough_base] needs a [channel] to lie in");
+    RoughBaseSpec b;
+    b.where = r->location("radius");
+    b.material = r->string("material");
+    b.radius = r->number("radius", Range::positive());
+    b.polydispersity = r->number_or("polydispersity", 0.0, {0, 1, false, true});
+    b.coverage = r->number_or("coverage", 0.5, {0, 0.54, true, false});
+    b.length = r->number_or("length", s.channel->length + 4 * b.radius, Range::positive());
+    if (2 * b.radius * (1 + b.polydispersity) > s.channel->width)
+      r->fail("radius", "the base grains must fit in the channel's width");
+    r->finish();
+    s.rough_base = b;
+  }
+  if (auto h = top.table("hopper")) {
+    HopperSpec q;
+    q.where = h->location("radius");
+    q.material = h->string("material");
+    q.radius = h->number("radius", Range::positive());
+    q.polydispersity = h->number_or("polydispersity", 0.0, {0, 1, false, true});
+    const bool by_count = h->has("rate_per_mm"), by_mass = h->has("mass_rate_per_m");
+    if (by_count == by_mass)
+      h->fail("rate_per_mm", "give exactly one of hopper.rate_per_mm [particles/s/mm] and "
+                             "hopper.mass_rate_per_m [kg/s/m]");
+    if (by_count) q.rate_per_mm = h->number("rate_per_mm", Range::positive());
+    if (by_mass) q.mass_rate_per_m = h->number("mass_rate_per_m", Range::positive());
+    q.region_min = read_box(*h, "region_min", "region_max", q.region_max);
+    q.velocity = h->vec3_or("velocity", Vec3::Zero());
+    const double d_max = 2 * q.radius * (1 + q.polydispersity);
+    for (int d = 0; d < 3; ++d)
+      if (q.region_max[d] - q.region_min[d] < d_max)
+        h->fail("region_max", fmt::format("the insertion box must be at least one largest grain "
+                                          "({:.4g} m) wide on every axis",
+                                          d_max));
+    if (!s.channel) h->fail("rate_per_mm", "[hopper] needs a [channel]: its rate is per width");
+    h->finish();
+    s.hopper = q;
+  }
+  if (auto o = top.table("outlet")) {
+    if (o->has("x"))
+      s.outlet_x = o->number("x", Range::any());
+    else if (s.channel)
+      s.outlet_x = s.channel->length;
+    else
+      o->fail("x", "give outlet.x, or a [channel] whose length is the outlet");
+    o->finish();
+  }
 }
 
 Vec3 read_unit_normal(TomlReader& t, std::string_view key) {
@@ -193,8 +269,9 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
     f.finish();
     s.fills.push_back(q);
   }
-  if (s.particles.empty() && s.fills.empty())
-    top.fail("particles", "the scene has no particles: add [[particles]] or [[fill]]");
+  read_channel(top, s);
+  if (s.particles.empty() && s.fills.empty() && !s.hopper)
+    top.fail("particles", "the scene has no particles: add [[particles]], [[fill]] or [hopper]");
 
   if (auto ob = top.table("observe")) {
     if (auto pc = ob->table("pair_collision")) {
@@ -215,6 +292,27 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
     if (auto sr = ob->table("speed_ratio")) {
       s.observe.speed_ratio = sr->integer("particle", 0, kMaxCount);
       sr->finish();
+    }
+    if (auto hp = ob->table("heap")) {
+      if (!s.channel) hp->fail("every_s", "[observe.heap] needs a [channel]");
+      HeapObserveSpec h;
+      h.every_s = hp->number("every_s", Range::positive());
+      h.static_speed = hp->number_or("static_speed", 0.1, Range::positive());
+      h.packing_fraction = hp->number_or("packing_fraction", 0.6, {0, 0.75, true, false});
+      h.bin_width = hp->number_or("bin_width", 0.0, Range::positive());
+      h.slice = hp->number_or("slice", 0.0, Range::positive());
+      h.flow_fraction = hp->number_or("flow_fraction", 0.1, {0, 1, true, true});
+      h.fit_x_min = hp->number_or("fit_x_min", 0.1 * s.channel->length, Range::non_negative());
+      h.fit_x_max = hp->number_or("fit_x_max", 0.9 * s.channel->length, Range::positive());
+      if (!(h.fit_x_max > h.fit_x_min)) hp->fail("fit_x_max", "must be above fit_x_min");
+      h.profile_height = hp->number_or("profile_height", 0.0, Range::positive());
+      hp->finish();
+      s.observe.heap = h;
+    }
+    if (auto of = ob->table("outflow")) {
+      if (!s.outlet_x) of->fail("every_s", "[observe.outflow] needs an [outlet]");
+      s.observe.outflow_every_s = of->number("every_s", Range::positive());
+      of->finish();
     }
     if (auto st = ob->table("settle")) {
       s.observe.settle_box = {st->vec3("box_min"), st->vec3("box_max")};

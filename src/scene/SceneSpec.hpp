@@ -26,6 +26,7 @@ struct ContactSpec {
   double mu = 0.5;                       // [-]
   double k_t_ratio = 2.0 / 7.0;          // k_t = k_t_ratio k_n [-]
   double tangential_damping_ratio = 0.5; // c_t = ratio c_n [-]
+  double mu_rolling = 0;                 // rolling friction coefficient [-]
 };
 
 struct ParticleSpec {
@@ -51,11 +52,58 @@ struct FillSpec {
   std::string where;
 };
 
+// The inclined channel of the paper (x down the slope, y across the gap, z
+// normal to the base): base plane z = 0, side walls y = 0 and y = W, closed
+// upstream end x = 0. The tilt is [gravity] tilt_deg.
+struct ChannelSpec {
+  double length = 0; // L [m]: the outlet, when there is one, is at x = L
+  double width = 0;  // W [m]
+  bool base = true;  // flat base plane z = 0
+  bool side_walls = true;
+  bool end_wall = true; // closed upstream end x = 0
+};
+
+struct RoughBaseSpec {
+  std::string material;
+  double radius = 0;         // mean radius [m]
+  double polydispersity = 0; // [-]
+  double coverage = 0.5;     // projected area fraction [-]
+  double length = 0;         // base extent from x = 0 [m]; default L + 4 R
+  std::string where;
+};
+
+// Q_in is given per unit width, as in the paper: particles per second per mm
+// of width, or kg/s per m of width.
+struct HopperSpec {
+  std::string material;
+  double radius = 0;                             // mean radius [m]
+  double polydispersity = 0;                     // [-]
+  std::optional<double> rate_per_mm;             // [particles/s/mm]
+  std::optional<double> mass_rate_per_m;         // [kg/s/m]
+  Vec3 region_min{0, 0, 0}, region_max{0, 0, 0}; // insertion box [m]
+  Vec3 velocity{0, 0, 0};                        // [m/s]
+  std::string where;
+};
+
+// [observe.heap]; zero means "derive from the channel" (build fills them).
+struct HeapObserveSpec {
+  double every_s = 0;        // trigger, simulated time [s]
+  double static_speed = 0.1; // [sqrt(g d)]
+  double packing_fraction = 0.6;
+  double bin_width = 0; // [m], default 2 d
+  double slice = 0;     // [m], default d / 2
+  double flow_fraction = 0.1;
+  double fit_x_min = -1, fit_x_max = -1; // [m], default 0.1 L and 0.9 L
+  double profile_height = 0;             // [m], default 30 d
+};
+
 struct ObserveSpec {
   std::optional<std::pair<std::int64_t, std::int64_t>> pair_collision; // particle ids
   std::optional<std::pair<std::int64_t, std::size_t>> wall_collision;  // particle id, wall index
   std::optional<std::int64_t> speed_ratio;                             // particle id
   std::optional<std::pair<Vec3, Vec3>> settle_box;                     // [m]
+  std::optional<HeapObserveSpec> heap;
+  std::optional<double> outflow_every_s; // [s]
 };
 
 struct SceneSpec {
@@ -76,6 +124,11 @@ struct SceneSpec {
   std::vector<Plane> walls;
   std::vector<ParticleSpec> particles;
   std::vector<FillSpec> fills;
+  std::optional<ChannelSpec> channel;
+  std::optional<RoughBaseSpec> rough_base;
+  std::optional<HopperSpec> hopper;
+  std::optional<double> outlet_x; // [m]: free grains past it are removed
+  int boundary_every = 100;       // hopper and outlet act every this many steps
   ObserveSpec observe;
 };
 

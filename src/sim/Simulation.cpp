@@ -4,6 +4,7 @@
 #include "integrate/VelocityVerlet.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace hf {
@@ -11,7 +12,9 @@ namespace hf {
 Simulation::Simulation(SimulationSetup setup)
     : m_store(std::move(setup.particles)), m_walls(std::move(setup.walls)),
       m_gravity(setup.gravity), m_dt(setup.dt), m_skin(setup.skin), m_sort_every(setup.sort_every),
-      m_box(setup.box), m_contact(std::move(setup.contact)) {
+      m_box(setup.box), m_contact(std::move(setup.contact)),
+      m_boundaries(std::move(setup.boundaries)), m_boundary_every(setup.boundary_every),
+      m_r_max_hint(setup.r_max_hint) {
   m_rotation = m_contact->produces_torque();
   rebuild_neighbors();
   compute_forces();
@@ -28,17 +31,24 @@ double max_radius(const ParticleStore& s) {
 } // namespace
 
 void Simulation::rebuild_neighbors() {
+  std::vector<std::uint32_t> same(m_store.size());
+  std::iota(same.begin(), same.end(), 0u);
+  rebuild_neighbors(std::move(same));
+}
+
+void Simulation::rebuild_neighbors(std::vector<std::uint32_t> new_to_old) {
   wrap_periodic(m_store, m_box);
-  const double cell = 2.0 * max_radius(m_store) + m_skin;
+  const double cell = 2.0 * std::max(m_r_max_hint, max_radius(m_store)) + m_skin;
   m_grid.bin(m_store, cell, m_box);
-  const std::size_t n = m_store.size();
-  std::vector<std::uint32_t> new_to_old(n);
-  std::iota(new_to_old.begin(), new_to_old.end(), 0u);
   // Spatial sort: particles of one cell become neighbours in memory, so the
   // contact loops read nearby cache lines (counting sort by cell, stable).
   if (m_sort_every > 0 && m_rebuilds % m_sort_every == 0) {
-    new_to_old = m_grid.order();
-    m_store.permute(new_to_old);
+    const std::vector<std::uint32_t> order = m_grid.order();
+    m_store.permute(order);
+    std::vector<std::uint32_t> composed(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      composed[k] = new_to_old[order[k]];
+    new_to_old.swap(composed);
     m_grid.bin(m_store, cell, m_box);
   }
   PairList old_pairs = std::move(m_pairs);
@@ -70,7 +80,42 @@ void Simulation::step(std::int64_t n) {
     verlet_second_half(m_store, m_dt, m_rotation);
     ++m_step;
     m_time = static_cast<double>(m_step) * m_dt;
+    if (!m_boundaries.empty() && m_step % m_boundary_every == 0) apply_boundaries();
   }
+}
+
+void Simulation::apply_boundaries() {
+  const std::size_t n = m_store.size();
+  BoundaryChange c;
+  c.remove.assign(n, 0);
+  for (auto& b : m_boundaries)
+    b->apply(m_store, m_time, m_time - m_last_boundary_time, c);
+  m_last_boundary_time = m_time;
+  const bool removes = std::find(c.remove.begin(), c.remove.end(), 1) != c.remove.end();
+  if (!removes && c.add.empty()) return;
+  std::vector<std::uint32_t> new_to_old;
+  new_to_old.reserve(n + c.add.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (!c.remove[i]) new_to_old.push_back(static_cast<std::uint32_t>(i));
+  if (removes) m_store.permute(new_to_old);
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  for (const ParticleInit& p : c.add) {
+    m_store.add(p);
+    // A new grain touches nothing: its load until the next force pass is its weight.
+    const std::size_t i = m_store.size() - 1;
+    m_store.fx[i] = m_store.mass[i] * m_gravity.x();
+    m_store.fy[i] = m_store.mass[i] * m_gravity.y();
+    m_store.fz[i] = m_store.mass[i] * m_gravity.z();
+    new_to_old.push_back(none);
+  }
+  rebuild_neighbors(std::move(new_to_old));
+}
+
+Counters Simulation::boundary_counters() const {
+  Counters out;
+  for (const auto& b : m_boundaries)
+    b->counters(out);
+  return out;
 }
 
 std::vector<std::string> Simulation::passes() const {
@@ -86,6 +131,9 @@ std::vector<std::string> Simulation::passes() const {
     out.push_back(p);
   out.push_back(std::string("velocity Verlet, second half (translation") +
                 (m_rotation ? " + rotation)" : ")"));
+  for (const auto& b : m_boundaries)
+    out.push_back(b->name() + ", every " + std::to_string(m_boundary_every) +
+                  " steps, then a neighbour rebuild if grains came or went");
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Owns the particle store, the neighbour lists and the force passes, and
 // advances them. Observers get a const view (particles(), time()).
+#include "boundary/BoundaryOperator.hpp"
 #include "contact/ContactPass.hpp"
 #include "core/ParticleStore.hpp"
 #include "core/PeriodicBox.hpp"
@@ -24,6 +25,10 @@ struct SimulationSetup {
   int sort_every = 20;   // spatial sort every this many rebuilds; 0: never
   PeriodicBox box;
   std::unique_ptr<ContactPass> contact;
+  // Hopper, outlet...: applied in this order every boundary_every steps.
+  std::vector<std::unique_ptr<BoundaryOperator>> boundaries;
+  int boundary_every = 100;
+  double r_max_hint = 0; // largest radius that can appear (hopper) [m]
 };
 
 class Simulation {
@@ -33,6 +38,10 @@ public:
   void step(std::int64_t n = 1);
   // Rebuilds the neighbour lists now (tests use it to show history survives).
   void rebuild_neighbors();
+  const std::vector<std::unique_ptr<BoundaryOperator>>& boundaries() const { return m_boundaries; }
+  // Every boundary operator's counters (inserted, removed, m_out_kg, ...).
+  Counters boundary_counters() const;
+  int boundary_every() const { return m_boundary_every; }
 
   const ParticleStore& particles() const { return m_store; }
   const std::vector<Plane>& walls() const { return m_walls; }
@@ -54,6 +63,10 @@ public:
 
 private:
   void compute_forces();
+  void apply_boundaries();
+  // new_to_old maps the current particles to those the old lists index
+  // (none = a particle added since).
+  void rebuild_neighbors(std::vector<std::uint32_t> new_to_old);
 
   ParticleStore m_store;
   std::vector<Plane> m_walls;
@@ -62,6 +75,10 @@ private:
   int m_sort_every;
   PeriodicBox m_box;
   std::unique_ptr<ContactPass> m_contact;
+  std::vector<std::unique_ptr<BoundaryOperator>> m_boundaries;
+  int m_boundary_every;
+  double m_r_max_hint;
+  double m_last_boundary_time = 0; // [s]
   CellGrid m_grid;
   PairList m_pairs;
   WallList m_wall_list;

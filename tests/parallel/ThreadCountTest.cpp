@@ -17,3 +17,16 @@ TEST(ThreadCount, SettleBoxStateIsBitIdenticalForOneAndTwoThreads) {
 }
 
 } // namespace hf
+
+namespace hf {
+
+TEST(ThreadCount, ChannelWithHopperAndOutletIsBitIdenticalForOneAndTwoThreads) {
+  // ssh_quick's first 0.3 s: insertions, removals, rough base, 4 walls.
+  const auto one = test::run("ssh_quick", {"time.duration=0.3"}, 1);
+  const auto two = test::run("ssh_quick", {"time.duration=0.3"}, 2);
+  EXPECT_GT(one["particles"].get<int>(), 1024) << "too few grains to run on two threads";
+  EXPECT_GT(one["observables"]["inserted"].get<double>(), 1000);
+  EXPECT_EQ(one["state_sha256"], two["state_sha256"]);
+}
+
+} // namespace hf

@@ -10,6 +10,7 @@
 namespace hf::test {
 
 std::string scene_path(const std::string& name) {
+  if (!name.empty() && name.front() == '/') return name + ".toml";
   return std::string(HEAPFLOW_SOURCE_DIR) + "/scenes/" + name + ".toml";
 }
 

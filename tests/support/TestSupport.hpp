@@ -7,7 +7,8 @@
 
 namespace hf::test {
 
-std::string scene_path(const std::string& name); // scenes/<name>.toml
+// scenes/<name>.toml, or <name>.toml for an absolute name.
+std::string scene_path(const std::string& name);
 // Runs a scene in-process with overrides; returns summary.json's content.
 nlohmann::json run(const std::string& scene, const std::vector<std::string>& sets = {},
                    int threads = 0, std::int64_t steps = 0);

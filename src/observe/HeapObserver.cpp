@@ -1,0 +1,153 @@
+#include "observe/HeapObserver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace hf {
+
+HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
+  const ParticleStore& s = sim.particles();
+  const int nb = std::max(1, static_cast<int>(std::ceil(m_p.length / m_p.bin_width)));
+  const double v_static = m_p.static_speed * std::sqrt(m_p.g * m_p.diameter); // [m/s]
+  constexpr double none = -std::numeric_limits<double>::infinity();
+  std::vector<double> top(nb, none);
+  double z_max = m_p.z_base;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.state[i] == ParticleState::free) z_max = std::max(z_max, s.z[i]);
+  const int nz = static_cast<int>((z_max - m_p.z_base) / m_p.slice) + 1;
+  std::vector<double> sum_vx(std::size_t(nb) * nz, 0.0);
+  std::vector<int> count(std::size_t(nb) * nz, 0);
+  Measure m;
+  double v_static_total = 0; // [m^3]
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.state[i] != ParticleState::free || s.x[i] < 0 || s.x[i] >= m_p.length) continue;
+    const int b = std::min(nb - 1, static_cast<int>(s.x[i] / m_p.bin_width));
+    const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    if (speed < v_static) {
+      m.static_grains += 1;
+      const double r = s.radius[i];
+      v_static_total += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      top[b] = std::max(top[b], s.z[i] + r);
+    }
+    const int k = std::clamp(static_cast<int>((s.z[i] - m_p.z_base) / m_p.slice), 0, nz - 1);
+    sum_vx[std::size_t(b) * nz + k] += s.vx[i];
+    count[std::size_t(b) * nz + k] += 1;
+  }
+  m.area_count = v_static_total / (m_p.packing_fraction * m_p.width);
+  // Surface fit over the bins where the static heap is at least d thick.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+  for (int b = 0; b < nb; ++b) {
+    const double thick = top[b] == none ? 0.0 : std::max(0.0, top[b] - m_p.z_base);
+    m.area_profile += thick * m_p.bin_width;
+    const double xc = (b + 0.5) * m_p.bin_width;
+    if (thick < m_p.diameter || xc < m_p.fit_x_min || xc > m_p.fit_x_max) continue;
+    sx += xc;
+    sy += top[b];
+    sxx += xc * xc;
+    sxy += xc * top[b];
+    n += 1;
+  }
+  m.phi_deg = m.residual = std::numeric_limits<double>::quiet_NaN();
+  if (n >= 3 && n * sxx - sx * sx > 0) {
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx); // dz/dx [-]
+    const double icpt = (sy - slope * sx) / n;
+    double rss = 0;
+    for (int b = 0; b < nb; ++b) {
+      const double xc = (b + 0.5) * m_p.bin_width;
+      const double thick = top[b] == none ? 0.0 : top[b] - m_p.z_base;
+      if (thick < m_p.diameter || xc < m_p.fit_x_min || xc > m_p.fit_x_max) continue;
+      const double r = top[b] - (icpt + slope * xc);
+      rss += r * r;
+    }
+    m.residual = std::sqrt(rss / n);
+    m.phi_deg = (m_p.tilt + std::atan(-slope)) * 180.0 / std::numbers::pi;
+  }
+  // Flow height per bin: slices (with at least 2 grains) moving faster than
+  // flow_fraction of the fastest slice.
+  m.h.assign(nb, 0.0);
+  double h_sum = 0, h_n = 0;
+  for (int b = 0; b < nb; ++b) {
+    double v_surface = 0;
+    for (int k = 0; k < nz; ++k) {
+      const std::size_t c = std::size_t(b) * nz + k;
+      if (count[c] >= 2) v_surface = std::max(v_surface, sum_vx[c] / count[c]);
+    }
+    if (v_surface <= v_static) continue;
+    int flowing = 0;
+    for (int k = 0; k < nz; ++k) {
+      const std::size_t c = std::size_t(b) * nz + k;
+      if (count[c] >= 2 && sum_vx[c] / count[c] > m_p.flow_fraction * v_surface) ++flowing;
+    }
+    m.h[b] = flowing * m_p.slice;
+    const double xc = (b + 0.5) * m_p.bin_width;
+    if (xc >= m_p.fit_x_min && xc <= m_p.fit_x_max) {
+      h_sum += m.h[b];
+      h_n += 1;
+    }
+  }
+  m.flow_height = h_n > 0 ? h_sum / h_n : 0.0;
+  // Velocity profiles over the fit range.
+  const int nzp = std::max(1, static_cast<int>(std::ceil(m_p.profile_height / m_p.slice)));
+  const int nyp = std::max(1, static_cast<int>(std::ceil(m_p.width / m_p.slice)));
+  std::vector<double> vz(nzp, 0.0), vy(nyp, 0.0);
+  std::vector<int> cz(nzp, 0), cy(nyp, 0);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.state[i] != ParticleState::free || s.x[i] < m_p.fit_x_min || s.x[i] > m_p.fit_x_max)
+      continue;
+    const int k = static_cast<int>((s.z[i] - m_p.z_base) / m_p.slice);
+    if (k >= 0 && k < nzp) {
+      vz[k] += s.vx[i];
+      cz[k] += 1;
+    }
+    const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    const int j = std::clamp(static_cast<int>(s.y[i] / m_p.slice), 0, nyp - 1);
+    if (speed >= v_static) {
+      vy[j] += s.vx[i];
+      cy[j] += 1;
+    }
+  }
+  for (int k = 0; k < nzp; ++k)
+    vz[k] = cz[k] > 0 ? vz[k] / cz[k] : 0.0;
+  for (int j = 0; j < nyp; ++j)
+    vy[j] = cy[j] > 0 ? vy[j] / cy[j] : 0.0;
+  m.vx_z = std::move(vz);
+  m.vx_y = std::move(vy);
+  return m;
+}
+
+void HeapObserver::observe(const Simulation& sim) {
+  m_last = measure(sim);
+  const double t = sim.time();
+  m_store.append("static_grains", t, m_last.static_grains);
+  m_store.append("heap_area_m2", t, m_last.area_count);
+  m_store.append("heap_area_profile_m2", t, m_last.area_profile);
+  m_store.append("phi_deg", t, m_last.phi_deg);
+  m_store.append("phi_fit_residual_m", t, m_last.residual);
+  m_store.append("flow_height_m", t, m_last.flow_height);
+  std::vector<double> x(m_last.h.size());
+  for (std::size_t b = 0; b < x.size(); ++b)
+    x[b] = (static_cast<double>(b) + 0.5) * m_p.bin_width;
+  m_store.append_row("h_m", x, t, m_last.h);
+  auto centres = [&](std::size_t n) {
+    std::vector<double> c(n);
+    for (std::size_t k = 0; k < n; ++k)
+      c[k] = (static_cast<double>(k) + 0.5) * m_p.slice;
+    return c;
+  };
+  m_store.append_row("vx_depth_profile_m_per_s", centres(m_last.vx_z.size()), t, m_last.vx_z);
+  m_store.append_row("vx_gap_profile_m_per_s", centres(m_last.vx_y.size()), t, m_last.vx_y);
+}
+
+void HeapObserver::results(const Simulation& sim, Results& out) const {
+  const Measure m = measure(sim);
+  out.emplace_back("static_grains_final", m.static_grains);
+  out.emplace_back("heap_area_final_m2", m.area_count);
+  out.emplace_back("heap_area_profile_final_m2", m.area_profile);
+  out.emplace_back("phi_final_deg", m.phi_deg);
+  out.emplace_back("phi_fit_residual_m", m.residual);
+  out.emplace_back("flow_height_m", m.flow_height);
+}
+
+} // namespace hf
