@@ -36,8 +36,14 @@ heapflow_module(observe
           observe/HeapObserver.cpp observe/OutflowObserver.cpp
   DEPS hf_sim)
 
+heapflow_module(io
+  SOURCES io/H5Handle.cpp io/RunWriter.cpp
+  DEPS hf_observe)
+target_include_directories(hf_io PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(hf_io PUBLIC ${HDF5_C_LIBRARIES})
+
 add_library(hf_app STATIC app/RunCommand.cpp app/ObserverFactory.cpp
                           app/Summary.cpp app/Progress.cpp)
-target_link_libraries(hf_app PUBLIC hf_scene hf_observe CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(heapflow app/main.cpp)
 target_link_libraries(heapflow PRIVATE hf_app)

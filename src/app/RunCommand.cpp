@@ -4,6 +4,7 @@
 #include "app/Progress.hpp"
 #include "app/Summary.hpp"
 #include "core/Error.hpp"
+#include "io/RunWriter.hpp"
 #include "scene/Build.hpp"
 
 #include <fmt/core.h>
@@ -26,6 +27,22 @@ nlohmann::json run_scene(const RunOptions& o) {
 
   SeriesStore series;
   auto observers = make_observers(spec, sim, series);
+  // The HDF5 writer goes last, so it writes the rows the others just appended.
+  RunWriter* writer = nullptr;
+  if (!o.out.empty()) {
+    RunWriterParams wp;
+    wp.dir = o.out;
+    const auto steps_of = [&](double s) {
+      return std::max<std::int64_t>(1, std::llround(s / sim.dt()));
+    };
+    wp.frame_every_steps = spec.frames_every_s > 0 ? steps_of(spec.frames_every_s) : 0;
+    wp.flush_every_steps = steps_of(spec.flush_every_s);
+    wp.scene_text = spec.text;
+    wp.resolved_json = scene_info(o.scene, o.sets).dump(2);
+    auto w = std::make_unique<RunWriter>(wp, series);
+    writer = w.get();
+    observers.push_back(std::move(w));
+  }
   for (auto& ob : observers)
     ob->observe(sim);
   std::vector<std::int64_t> next_due;
@@ -53,6 +70,7 @@ nlohmann::json run_scene(const RunOptions& o) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.finish(done);
+  if (writer) writer->finish(sim);
 
   nlohmann::json observables = nlohmann::json::object();
   Results results;

@@ -16,14 +16,6 @@
 namespace hf {
 namespace {
 
-std::uint16_t material_index(const SceneSpec& s, const std::string& name, const std::string& where,
-                             const std::string& key) {
-  for (std::size_t k = 0; k < s.materials.size(); ++k)
-    if (s.materials[k].name == name) return static_cast<std::uint16_t>(k);
-  throw InputError(
-      fmt::format("{}: {}: material \"{}\" is not defined in [[materials]]", where, key, name));
-}
-
 void add_fill(const SceneSpec& s, std::size_t index, const FillSpec& f, Random& rng,
               ParticleStore& store) {
   const std::string key = fmt::format("fill[{}]", index);
@@ -156,10 +148,9 @@ BuiltScene build(const SceneSpec& s) {
   if (s.hopper) {
     // The lightest grain the hopper can insert, twice (it may meet another).
     const double r = r_hopper_min;
-    const double rho = s.materials[0].density;
-    double rho_h = rho;
-    for (const auto& m : s.materials)
-      if (m.name == s.hopper->material) rho_h = m.density;
+    const double rho_h =
+        s.materials[material_index(s, s.hopper->material, s.hopper->where, "hopper.material")]
+            .density;
     const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * rho_h;
     free_masses.push_back(m);
     free_masses.push_back(m);

@@ -10,14 +10,15 @@
 #include <numbers>
 
 namespace hf {
-namespace {
-std::uint16_t material_of(const SceneSpec& s, const std::string& name, const std::string& where,
-                          const std::string& key) {
+std::uint16_t material_index(const SceneSpec& s, const std::string& name, const std::string& where,
+                             const std::string& key) {
   for (std::size_t k = 0; k < s.materials.size(); ++k)
     if (s.materials[k].name == name) return static_cast<std::uint16_t>(k);
   throw InputError(
       fmt::format("{}: {}: material \"{}\" is not defined in [[materials]]", where, key, name));
 }
+
+namespace {
 // Distinct streams from the one scene seed (splitmix64 constants).
 constexpr std::uint64_t kBaseStream = 0x9E3779B97F4A7C15ull;
 constexpr std::uint64_t kHopperStream = 0xBF58476D1CE4E5B9ull;
@@ -55,7 +56,7 @@ void add_rough_base(const SceneSpec& s, ParticleStore& store) {
   p.polydispersity = b.polydispersity;
   p.coverage = b.coverage;
   p.height = 0; // centres on the base plane: half of each grain sticks out
-  p.material = material_of(s, b.material, b.where, "rough_base.material");
+  p.material = material_index(s, b.material, b.where, "rough_base.material");
   p.density = s.materials[p.material].density;
   Random rng(s.seed ^ kBaseStream);
   std::vector<ParticleInit> grains;
@@ -79,7 +80,7 @@ double hopper_rate(const SceneSpec& s) {
   const double w = s.channel->width; // [m]
   if (h.rate_per_mm) return *h.rate_per_mm * w * 1e3;
   // Mean grain mass for radii uniform in R (1 +- p): <R^3> = R^3 (1 + p^2).
-  const std::uint16_t m = material_of(s, h.material, h.where, "hopper.material");
+  const std::uint16_t m = material_index(s, h.material, h.where, "hopper.material");
   const double p = h.polydispersity;
   const double mean_mass = 4.0 / 3.0 * std::numbers::pi * h.radius * h.radius * h.radius *
                            (1 + p * p) * s.materials[m].density; // [kg]
@@ -102,7 +103,7 @@ std::vector<std::unique_ptr<BoundaryOperator>> make_boundaries(const SceneSpec& 
     p.rate = hopper_rate(s);
     p.radius = h.radius;
     p.polydispersity = h.polydispersity;
-    p.material = material_of(s, h.material, h.where, "hopper.material");
+    p.material = material_index(s, h.material, h.where, "hopper.material");
     p.density = s.materials[p.material].density;
     p.velocity = h.velocity;
     p.seed = s.seed ^ kHopperStream;

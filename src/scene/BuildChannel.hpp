@@ -10,6 +10,10 @@
 
 namespace hf {
 
+// Index of a material by name; InputError naming where and key if undefined.
+std::uint16_t material_index(const SceneSpec& s, const std::string& name, const std::string& where,
+                             const std::string& key);
+
 // The scene's [[walls]] followed by the channel's base, side and end walls.
 std::vector<Plane> scene_walls(const SceneSpec& s);
 

@@ -273,6 +273,11 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
   if (s.particles.empty() && s.fills.empty() && !s.hopper)
     top.fail("particles", "the scene has no particles: add [[particles]], [[fill]] or [hopper]");
 
+  if (auto out = top.table("output")) {
+    s.frames_every_s = out->number_or("frames_every_s", 0.0, Range::non_negative());
+    s.flush_every_s = out->number_or("flush_every_s", 0.5, Range::positive());
+    out->finish();
+  }
   if (auto ob = top.table("observe")) {
     if (auto pc = ob->table("pair_collision")) {
       const auto v = pc->numbers("particles", 2, Range::non_negative());

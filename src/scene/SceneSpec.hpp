@@ -129,6 +129,8 @@ struct SceneSpec {
   std::optional<HopperSpec> hopper;
   std::optional<double> outlet_x; // [m]: free grains past it are removed
   int boundary_every = 100;       // hopper and outlet act every this many steps
+  double frames_every_s = 0;      // [s] frames into run.h5; 0: none
+  double flush_every_s = 0.5;     // [s] series written to run.h5 at least this often
   ObserveSpec observe;
 };
 

@@ -33,10 +33,7 @@ TEST(Hopper, InsertsRateTimesWidthTimesTimeWithin2Percent) {
 TEST(Hopper, MassRateGivesTheSameGrainRate) {
   // 40 /s/mm = 4e4 /s/m times the mean mass 4/3 pi R^3 (1 + p^2) rho.
   const double mean_mass = 4.0 / 3.0 * std::numbers::pi * 8e-9 * (1 + 0.04) * 2500.0;
-  std::ifstream in(kChannel + ".toml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scene = text.str();
+  std::string scene = test::slurp(kChannel + ".toml");
   const std::string by_count = "rate_per_mm = 20.0";
   ASSERT_NE(scene.find(by_count), std::string::npos);
   scene.replace(scene.find(by_count), by_count.size(),

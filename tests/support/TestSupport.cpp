@@ -29,14 +29,12 @@ BuiltScene build_scene(const std::string& scene, const std::vector<std::string>&
   return build(load_scene(scene_path(scene), sets));
 }
 
-namespace {
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
-} // namespace
 
 CommandResult heapflow(const std::string& args) {
   const auto dir = std::filesystem::temp_directory_path() /

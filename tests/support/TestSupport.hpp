@@ -14,6 +14,8 @@ nlohmann::json run(const std::string& scene, const std::vector<std::string>& set
                    int threads = 0, std::int64_t steps = 0);
 BuiltScene build_scene(const std::string& scene, const std::vector<std::string>& sets = {});
 
+std::string slurp(const std::string& path); // a whole file, "" if absent
+
 struct CommandResult {
   int exit_code;
   std::string out, err;

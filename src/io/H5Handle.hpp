@@ -1,0 +1,74 @@
+#pragma once
+// Owning handles for HDF5 C identifiers, and the few helpers the writers use.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hf::h5 {
+
+class Handle {
+public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer close, const char* what) : m_id(id), m_close(close) {
+    if (id < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+  }
+  Handle(Handle&& o) noexcept : m_id(std::exchange(o.m_id, -1)), m_close(o.m_close) {}
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      m_id = std::exchange(o.m_id, -1);
+      m_close = o.m_close;
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { reset(); }
+  hid_t get() const { return m_id; }
+  explicit operator bool() const { return m_id >= 0; }
+  void reset() {
+    if (m_id >= 0 && m_close) m_close(m_id);
+    m_id = -1;
+  }
+
+private:
+  hid_t m_id = -1;
+  Closer m_close = nullptr;
+};
+
+inline void check(herr_t status, const char* what) {
+  if (status < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+}
+
+Handle create_group(hid_t parent, const std::string& name);
+Handle open_group(hid_t parent, const std::string& name);
+
+// A fixed-size dataset of doubles, shape dims, chunked and deflated.
+void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data,
+                   const std::vector<hsize_t>& dims);
+void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data);
+void write_uint8(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& data);
+void write_string(hid_t parent, const std::string& name, const std::string& text);
+void write_attribute(hid_t object, const std::string& name, double value);
+void write_attribute(hid_t object, const std::string& name, std::int64_t value);
+
+// An extendible dataset of doubles with `columns` per row (0: one-dimensional),
+// grown by append().
+class AppendableDoubles {
+public:
+  AppendableDoubles() = default;
+  AppendableDoubles(hid_t parent, const std::string& name, hsize_t columns);
+  void append(const double* rows, hsize_t count); // count rows of `columns` values
+  hsize_t rows() const { return m_rows; }
+
+private:
+  Handle m_set;
+  hsize_t m_columns = 0, m_rows = 0;
+};
+
+} // namespace hf::h5

@@ -1,0 +1,201 @@
+#include "io/RunWriter.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace hf {
+namespace {
+std::string frame_name(std::size_t n) {
+  return fmt::format("{:06d}", n);
+}
+
+// Metadata stays in memory until a flush: with evictions off nothing but a
+// flush rewrites the file's structure, so a kill between flushes leaves the
+// last flushed state intact on disk. The format is capped at 1.8's: the 1.10
+// superblock (version 3) marks a file "open for writing" and then refuses to
+// open it after a crash until `h5clear -s` is run on it.
+h5::Handle file_access() {
+  h5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create a file access list");
+  h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_EARLIEST, H5F_LIBVER_V18),
+            "set the file format");
+  H5AC_cache_config_t mdc;
+  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  h5::check(H5Pget_mdc_config(fapl.get(), &mdc), "read the metadata cache settings");
+  mdc.set_initial_size = true;
+  mdc.initial_size = 32u << 20;
+  mdc.max_size = 64u << 20;
+  mdc.min_size = 16u << 20;
+  mdc.incr_mode = H5C_incr__off;
+  mdc.flash_incr_mode = H5C_flash_incr__off;
+  mdc.decr_mode = H5C_decr__off;
+  mdc.evictions_enabled = false;
+  h5::check(H5Pset_mdc_config(fapl.get(), &mdc), "set the metadata cache");
+  return fapl;
+}
+} // namespace
+
+RunWriter::RunWriter(const RunWriterParams& p, const SeriesStore& series)
+    : m_p(p), m_series(series) {
+  std::filesystem::create_directories(p.dir);
+  const std::string path = p.dir + "/run.h5";
+  h5::Handle fapl = file_access();
+  m_file = h5::Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+                      ("create " + path).c_str());
+  {
+    h5::Handle scene = h5::create_group(m_file.get(), "scene");
+    h5::write_string(scene.get(), "text", p.scene_text);
+    h5::write_string(scene.get(), "resolved", p.resolved_json);
+  }
+  h5::create_group(m_file.get(), "frames");
+  h5::create_group(m_file.get(), "series");
+  h5::create_group(m_file.get(), "spacetime");
+  h5::create_group(m_file.get(), "profiles");
+  flush();
+  write_xdmf();
+}
+
+RunWriter::~RunWriter() = default;
+
+std::int64_t RunWriter::interval() const {
+  if (m_p.frame_every_steps > 0) return std::min(m_p.frame_every_steps, m_p.flush_every_steps);
+  return m_p.flush_every_steps;
+}
+
+void RunWriter::observe(const Simulation& sim) {
+  if (m_p.frame_every_steps > 0 &&
+      (m_last_frame_step < 0 || sim.step_count() - m_last_frame_step >= m_p.frame_every_steps))
+    write_frame(sim);
+  write_series();
+  flush();
+}
+
+void RunWriter::finish(const Simulation& sim) {
+  if (m_p.frame_every_steps > 0 && sim.step_count() != m_last_frame_step) write_frame(sim);
+  write_series();
+  flush();
+}
+
+void RunWriter::write_frame(const Simulation& sim) {
+  const ParticleStore& s = sim.particles();
+  const std::size_t n = s.size();
+  h5::Handle frames = h5::open_group(m_file.get(), "frames");
+  h5::Handle g = h5::create_group(frames.get(), frame_name(m_frames.size()));
+  h5::write_attribute(g.get(), "time", sim.time());
+  h5::write_attribute(g.get(), "step", static_cast<std::int64_t>(sim.step_count()));
+  std::vector<double> pos(3 * n), vel(3 * n), ang(3 * n), speed(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pos[3 * i] = s.x[i];
+    pos[3 * i + 1] = s.y[i];
+    pos[3 * i + 2] = s.z[i];
+    vel[3 * i] = s.vx[i];
+    vel[3 * i + 1] = s.vy[i];
+    vel[3 * i + 2] = s.vz[i];
+    ang[3 * i] = s.wx[i];
+    ang[3 * i + 1] = s.wy[i];
+    ang[3 * i + 2] = s.wz[i];
+    speed[i] = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+  }
+  std::vector<std::uint8_t> state(n);
+  for (std::size_t i = 0; i < n; ++i)
+    state[i] = static_cast<std::uint8_t>(s.state[i]);
+  h5::write_doubles(g.get(), "position", pos, {n, 3});
+  h5::write_doubles(g.get(), "velocity", vel, {n, 3});
+  h5::write_doubles(g.get(), "angular_velocity", ang, {n, 3});
+  h5::write_doubles(g.get(), "speed", speed, {n});
+  h5::write_doubles(g.get(), "radius", s.radius, {n});
+  h5::write_int64(g.get(), "id", s.id);
+  h5::write_uint8(g.get(), "state", state);
+  m_frames.push_back({sim.time(), n});
+  m_last_frame_step = sim.step_count();
+}
+
+void RunWriter::write_series() {
+  for (const auto& [name, ser] : m_series.series()) {
+    auto it = m_series_sets.find(name);
+    if (it == m_series_sets.end()) {
+      h5::Handle parent = h5::open_group(m_file.get(), "series");
+      h5::Handle g = h5::create_group(parent.get(), name);
+      it = m_series_sets
+               .emplace(name, SeriesSets{h5::AppendableDoubles(g.get(), "t", 0),
+                                         h5::AppendableDoubles(g.get(), "value", 0)})
+               .first;
+    }
+    const hsize_t done = it->second.t.rows(), total = ser.t.size();
+    it->second.t.append(ser.t.data() + done, total - done);
+    it->second.value.append(ser.value.data() + done, total - done);
+  }
+  for (const auto& [name, grid] : m_series.grids()) {
+    auto it = m_grid_sets.find(name);
+    if (it == m_grid_sets.end()) {
+      // h(x, t) is the space-time diagram; other grids are velocity profiles.
+      const bool spacetime = name == "h_m";
+      h5::Handle parent = h5::open_group(m_file.get(), spacetime ? "spacetime" : "profiles");
+      h5::Handle g = h5::create_group(parent.get(), spacetime ? "h" : name);
+      h5::write_doubles(g.get(), spacetime ? "x" : "axis", grid.x, {grid.x.size()});
+      it = m_grid_sets
+               .emplace(name, GridSets{h5::AppendableDoubles(g.get(), "t", 0),
+                                       h5::AppendableDoubles(g.get(), spacetime ? "h" : "value",
+                                                             grid.x.size())})
+               .first;
+    }
+    const hsize_t done = it->second.t.rows(), total = grid.t.size();
+    std::vector<double> flat;
+    for (hsize_t k = done; k < total; ++k)
+      flat.insert(flat.end(), grid.rows[k].begin(), grid.rows[k].end());
+    it->second.t.append(grid.t.data() + done, total - done);
+    it->second.rows.append(flat.data(), total - done);
+  }
+}
+
+void RunWriter::flush() {
+  h5::check(H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL), "flush run.h5");
+  write_xdmf();
+}
+
+void RunWriter::write_xdmf() const {
+  const std::string path = m_p.dir + "/run.xdmf", tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+           "<Xdmf Version=\"2.0\">\n <Domain>\n"
+           "  <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t k = 0; k < m_frames.size(); ++k) {
+      const std::string f = "run.h5:/frames/" + frame_name(k) + "/";
+      const std::size_t n = m_frames[k].count;
+      auto item = [&](const char* set, const char* dims, const char* type, int precision) {
+        return fmt::format("<DataItem Dimensions=\"{} {}\" NumberType=\"{}\" Precision=\"{}\" "
+                           "Format=\"HDF\">{}{}</DataItem>",
+                           n, dims, type, precision, f, set);
+      };
+      out << fmt::format("   <Grid Name=\"frame_{}\" GridType=\"Uniform\">\n", frame_name(k));
+      out << fmt::format("    <Time Value=\"{:.17g}\"/>\n", m_frames[k].time);
+      out << fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                         "NodesPerElement=\"1\"/>\n",
+                         n);
+      out << "    <Geometry GeometryType=\"XYZ\">" << item("position", "3", "Float", 8)
+          << "</Geometry>\n";
+      auto attribute = [&](const char* name, const char* kind, const char* set, const char* dims,
+                           const char* type, int precision) {
+        out << fmt::format("    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">", name,
+                           kind)
+            << item(set, dims, type, precision) << "</Attribute>\n";
+      };
+      attribute("velocity", "Vector", "velocity", "3", "Float", 8);
+      attribute("angular_velocity", "Vector", "angular_velocity", "3", "Float", 8);
+      attribute("speed", "Scalar", "speed", "1", "Float", 8);
+      attribute("radius", "Scalar", "radius", "1", "Float", 8);
+      attribute("state", "Scalar", "state", "1", "UChar", 1);
+      attribute("id", "Scalar", "id", "1", "Int", 8);
+      out << "   </Grid>\n";
+    }
+    out << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+} // namespace hf

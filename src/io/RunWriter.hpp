@@ -1,0 +1,62 @@
+#pragma once
+// DIR/run.h5 and DIR/run.xdmf (docs/data-format.md): the scene, frames of the
+// particle state at an interval, every observer's series and the space-time
+// grid h(x, t). It is an observer placed after the others, so it writes the
+// rows they have just appended. After every write the file is flushed and the
+// XDMF index is replaced atomically, so a run killed with SIGKILL leaves a
+// file that opens and holds everything up to the last flush.
+#include "io/H5Handle.hpp"
+#include "observe/Observer.hpp"
+#include "observe/SeriesStore.hpp"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace hf {
+
+struct RunWriterParams {
+  std::string dir;
+  std::int64_t frame_every_steps = 0; // 0: no frames
+  std::int64_t flush_every_steps = 1; // series are written at least this often
+  std::string scene_text;             // the scene file as read
+  std::string resolved_json;          // `heapflow info --json` of the scene
+};
+
+class RunWriter final : public Observer {
+public:
+  RunWriter(const RunWriterParams& p, const SeriesStore& series);
+  ~RunWriter() override;
+  std::int64_t interval() const override;
+  void observe(const Simulation& sim) override;
+  void results(const Simulation&, Results&) const override {}
+  // Writes the final state as a frame (when frames are on) and flushes.
+  void finish(const Simulation& sim);
+  std::size_t frames_written() const { return m_frames.size(); }
+
+private:
+  void write_frame(const Simulation& sim);
+  void write_series();
+  void write_xdmf() const;
+  void flush();
+
+  struct FrameInfo {
+    double time;
+    std::size_t count;
+  };
+  RunWriterParams m_p;
+  const SeriesStore& m_series;
+  h5::Handle m_file;
+  std::vector<FrameInfo> m_frames;
+  std::int64_t m_last_frame_step = -1;
+  struct SeriesSets {
+    h5::AppendableDoubles t, value;
+  };
+  std::map<std::string, SeriesSets> m_series_sets;
+  struct GridSets {
+    h5::AppendableDoubles t, rows;
+  };
+  std::map<std::string, GridSets> m_grid_sets;
+};
+
+} // namespace hf

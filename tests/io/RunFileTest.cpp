@@ -1,0 +1,140 @@
+// DIR/run.h5 and DIR/run.xdmf: the layout of docs/data-format.md, the XDMF
+// index matching the frames, and a file that survives SIGKILL.
+#include "support/TestSupport.hpp"
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace hf {
+namespace {
+
+// Dimensions of a dataset, or empty if it cannot be opened.
+std::vector<hsize_t> dims_of(hid_t file, const std::string& path) {
+  const hid_t set = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (set < 0) return {};
+  const hid_t space = H5Dget_space(set);
+  std::vector<hsize_t> d(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
+  H5Sget_simple_extent_dims(space, d.data(), nullptr);
+  H5Sclose(space);
+  H5Dclose(set);
+  return d;
+}
+
+hsize_t frame_count(hid_t file) {
+  const hid_t g = H5Gopen2(file, "/frames", H5P_DEFAULT);
+  if (g < 0) return 0;
+  H5G_info_t info;
+  H5Gget_info(g, &info);
+  H5Gclose(g);
+  return info.nlinks;
+}
+
+struct XdmfItem {
+  std::string dims, path;
+};
+std::vector<XdmfItem> xdmf_items(const std::string& xdmf) {
+  std::vector<XdmfItem> out;
+  const std::regex item(R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*>run\.h5:([^<]+)</DataItem>)re");
+  for (auto it = std::sregex_iterator(xdmf.begin(), xdmf.end(), item); it != std::sregex_iterator();
+       ++it)
+    out.push_back({(*it)[1], (*it)[2]});
+  return out;
+}
+std::size_t xdmf_frames(const std::string& xdmf) {
+  const std::regex grid(R"re(<Grid Name="frame_)re");
+  return static_cast<std::size_t>(
+      std::distance(std::sregex_iterator(xdmf.begin(), xdmf.end(), grid), std::sregex_iterator()));
+}
+
+// Every DataItem of the XDMF names a dataset of run.h5 with those dimensions.
+void expect_xdmf_matches(const std::string& dir, hid_t file) {
+  const std::string xdmf = test::slurp(dir + "/run.xdmf");
+  const auto items = xdmf_items(xdmf);
+  EXPECT_EQ(items.size(), 7 * xdmf_frames(xdmf)); // geometry + 6 attributes per frame
+  for (const auto& it : items) {
+    const auto d = dims_of(file, it.path);
+    ASSERT_FALSE(d.empty()) << it.path << " is not in run.h5";
+    std::istringstream want(it.dims);
+    hsize_t n = 0, c = 0;
+    want >> n >> c;
+    EXPECT_EQ(d[0], n) << it.path;
+    EXPECT_EQ(d.size() == 2 ? d[1] : 1, c) << it.path;
+  }
+}
+
+} // namespace
+
+TEST(RunFile, HoldsSceneFramesSeriesAndSpacetimeAndTheXdmfMatches) {
+  const std::string dir = "/tmp/hf_run_file";
+  std::filesystem::remove_all(dir);
+  const auto r =
+      test::heapflow("run " + test::scene_path("ssh_quick") + " --quiet --out " + dir +
+                     " --threads 1 --set time.duration=0.3 --set output.frames_every_s=0.1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const hid_t file = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  // Frames at 0, 0.1, 0.2 and 0.3 s, and the final state one step after.
+  EXPECT_EQ(frame_count(file), 5u);
+  EXPECT_EQ(xdmf_frames(test::slurp(dir + "/run.xdmf")), 5u);
+  expect_xdmf_matches(dir, file);
+  EXPECT_GE(H5Lexists(file, "/scene/text", H5P_DEFAULT), 1);
+  EXPECT_GE(H5Lexists(file, "/scene/resolved", H5P_DEFAULT), 1);
+  const auto area = dims_of(file, "/series/heap_area_m2/value");
+  ASSERT_EQ(area.size(), 1u);
+  EXPECT_EQ(area, dims_of(file, "/series/heap_area_m2/t"));
+  EXPECT_GE(area[0], 15u); // every 0.02 s over 0.3 s
+  const auto h = dims_of(file, "/spacetime/h/h");
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(h[0], area[0]);
+  EXPECT_EQ(dims_of(file, "/spacetime/h/x")[0], h[1]);
+  // The last frame holds every particle of the final state.
+  const auto s = nlohmann::json::parse(test::slurp(dir + "/summary.json"));
+  EXPECT_EQ(dims_of(file, "/frames/000004/position")[0], s["particles"].get<hsize_t>());
+  H5Fclose(file);
+}
+
+TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
+  for (int delay_ms : {700, 1300, 2100}) {
+    const std::string dir = "/tmp/hf_sigkill_" + std::to_string(delay_ms);
+    std::filesystem::remove_all(dir);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      execl(HEAPFLOW_BINARY, HEAPFLOW_BINARY, "run", test::scene_path("ssh_quick").c_str(),
+            "--quiet", "--threads", "1", "--out", dir.c_str(), "--set",
+            "output.frames_every_s=0.005", "--set", "output.flush_every_s=0.005",
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+    const hid_t file = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file, 0) << "run.h5 does not open after SIGKILL at " << delay_ms << " ms";
+    const hsize_t frames = frame_count(file);
+    const std::size_t indexed = xdmf_frames(test::slurp(dir + "/run.xdmf"));
+    std::printf("killed at %d ms: %llu frames in run.h5, %zu in run.xdmf\n", delay_ms,
+                static_cast<unsigned long long>(frames), indexed);
+    EXPECT_GE(indexed, 2u) << "killed before two frames were flushed";
+    // The XDMF is replaced after each flush, so it may lag by the frame being written.
+    EXPECT_GE(frames, indexed);
+    EXPECT_LE(frames, indexed + 1);
+    expect_xdmf_matches(dir, file);
+    H5Fclose(file);
+  }
+}
+
+} // namespace hf
