@@ -37,7 +37,7 @@ heapflow_module(observe
   DEPS hf_sim)
 
 heapflow_module(io
-  SOURCES io/H5Handle.cpp io/RunWriter.cpp
+  SOURCES io/H5Handle.cpp io/RunWriter.cpp io/Checkpoint.cpp
   DEPS hf_observe)
 target_include_directories(hf_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hf_io PUBLIC ${HDF5_C_LIBRARIES})

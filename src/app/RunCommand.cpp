@@ -4,6 +4,7 @@
 #include "app/Progress.hpp"
 #include "app/Summary.hpp"
 #include "core/Error.hpp"
+#include "io/Checkpoint.hpp"
 #include "io/RunWriter.hpp"
 #include "scene/Build.hpp"
 
@@ -14,16 +15,38 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 namespace hf {
 
-nlohmann::json run_scene(const RunOptions& o) {
+namespace {
+// The first multiple of `every` after `done`, at most `total`; past the end
+// (total + 1) once done has reached total.
+std::int64_t next_multiple(std::int64_t done, std::int64_t every, std::int64_t total) {
+  if (done >= total) return total + 1;
+  return std::min(total, (done / every + 1) * every);
+}
+} // namespace
+
+nlohmann::json run_scene(const RunOptions& options) {
+  RunOptions o = options;
+  std::optional<CheckpointHeader> resume;
+  if (!o.resume.empty()) {
+    resume = read_checkpoint_header(o.resume);
+    o.scene = resume->scene;
+    o.sets = resume->sets;
+    o.out = o.resume;
+    if (o.steps == 0) o.steps = resume->total_steps;
+  }
   if (o.threads > 0) omp_set_num_threads(o.threads);
   const SceneSpec spec = load_scene(o.scene, o.sets);
   BuiltScene built = build(spec);
   Simulation& sim = *built.sim;
   const std::int64_t total = o.steps > 0 ? o.steps : built.derived.steps;
   if (!o.out.empty()) std::filesystem::create_directories(o.out);
+  const auto steps_of = [&](double s) {
+    return std::max<std::int64_t>(1, std::llround(s / sim.dt()));
+  };
 
   SeriesStore series;
   auto observers = make_observers(spec, sim, series);
@@ -32,29 +55,47 @@ nlohmann::json run_scene(const RunOptions& o) {
   if (!o.out.empty()) {
     RunWriterParams wp;
     wp.dir = o.out;
-    const auto steps_of = [&](double s) {
-      return std::max<std::int64_t>(1, std::llround(s / sim.dt()));
-    };
     wp.frame_every_steps = spec.frames_every_s > 0 ? steps_of(spec.frames_every_s) : 0;
     wp.flush_every_steps = steps_of(spec.flush_every_s);
     wp.scene_text = spec.text;
     wp.resolved_json = scene_info(o.scene, o.sets).dump(2);
-    auto w = std::make_unique<RunWriter>(wp, series);
+    auto w = std::make_unique<RunWriter>(wp, series, resume.has_value());
     writer = w.get();
     observers.push_back(std::move(w));
   }
-  for (auto& ob : observers)
-    ob->observe(sim);
+  if (resume) {
+    read_checkpoint(o.out, sim, series, observers);
+    if (sim.step_count() >= total)
+      throw InputError(fmt::format("--resume {}: the checkpoint is at step {}, the run's end is "
+                                   "step {}: ask for more with --steps",
+                                   o.out, sim.step_count(), total));
+  } else {
+    for (auto& ob : observers)
+      ob->observe(sim);
+  }
+  std::int64_t done = sim.step_count();
+  const std::int64_t start_step = done;
   std::vector<std::int64_t> next_due;
   for (auto& ob : observers)
-    next_due.push_back(std::min(ob->interval(), total));
+    next_due.push_back(next_multiple(done, ob->interval(), total));
+  // Checkpoints every checkpoint_every_s (default a tenth of the run) and at the end.
+  const std::int64_t checkpoint_every = spec.checkpoint_every_s > 0
+                                            ? steps_of(spec.checkpoint_every_s)
+                                            : std::max<std::int64_t>(1, total / 10);
+  std::int64_t next_checkpoint =
+      o.out.empty() ? total + 1 : next_multiple(done, checkpoint_every, total);
+  const CheckpointHeader header{o.scene, o.sets, total, 0};
+  auto checkpoint = [&] {
+    CheckpointHeader h = header;
+    h.step = sim.step_count();
+    write_checkpoint(o.out, h, sim, series, observers);
+  };
 
   Progress progress(total, sim.dt(), o.progress);
   const auto start = std::chrono::steady_clock::now();
-  std::int64_t done = 0;
   constexpr std::int64_t progress_chunk = 500;
   while (done < total) {
-    std::int64_t until = std::min(total, done + progress_chunk);
+    std::int64_t until = std::min({total, done + progress_chunk, next_checkpoint});
     for (auto d : next_due)
       until = std::min(until, std::max(d, done + 1));
     sim.step(until - done);
@@ -62,15 +103,19 @@ nlohmann::json run_scene(const RunOptions& o) {
     for (std::size_t k = 0; k < observers.size(); ++k)
       if (done >= next_due[k]) {
         observers[k]->observe(sim);
-        next_due[k] = std::min(total, done + observers[k]->interval());
-        if (next_due[k] <= done) next_due[k] = total + 1;
+        next_due[k] = next_multiple(done, observers[k]->interval(), total);
       }
+    if (done >= next_checkpoint) {
+      if (done < total) checkpoint(); // the final one follows the writer's last frame
+      next_checkpoint = next_multiple(done, checkpoint_every, total);
+    }
     progress.update(done);
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.finish(done);
   if (writer) writer->finish(sim);
+  if (!o.out.empty()) checkpoint();
 
   nlohmann::json observables = nlohmann::json::object();
   Results results;
@@ -91,13 +136,14 @@ nlohmann::json run_scene(const RunOptions& o) {
   j["overrides"] = o.sets;
   j["particles"] = sim.particles().size();
   j["steps"] = done;
+  if (resume) j["resumed_from_step"] = start_step;
   j["dt_s"] = sim.dt();
   j["t_c_s"] = built.derived.t_c;
   j["simulated_time_s"] = sim.time();
   j["wall_seconds"] = wall;
-  j["particle_steps_per_second"] =
-      wall > 0 ? static_cast<double>(sim.particles().size()) * static_cast<double>(done) / wall
-               : 0.0;
+  j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(sim.particles().size()) *
+                                                  static_cast<double>(done - start_step) / wall
+                                            : 0.0;
   j["threads"] = omp_get_max_threads();
   j["neighbor_rebuilds"] = sim.rebuild_count();
   j["contact_law"] = sim.contact().law_name();

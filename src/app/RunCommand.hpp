@@ -12,7 +12,8 @@ struct RunOptions {
   std::string out;               // output directory; empty: write nothing
   std::vector<std::string> sets; // --set key=value
   int threads = 0;               // 0: OpenMP's default
-  std::int64_t steps = 0;        // 0: the scene's duration
+  std::int64_t steps = 0;        // 0: the scene's duration (total, counting a resumed part)
+  std::string resume;            // continue the run in this directory from its checkpoint
   bool progress = true;
 };
 

@@ -14,9 +14,13 @@ int main(int argc, char** argv) {
 
   hf::RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "Run a scene and write DIR/summary.json");
-  run_cmd->add_option("scene", run.scene, "Scene file (TOML)")
-      ->required()
+  run_cmd->add_option("scene", run.scene, "Scene file (TOML); not with --resume")
       ->check(CLI::ExistingFile);
+  run_cmd
+      ->add_option("--resume", run.resume,
+                   "Continue the run in DIR from DIR/checkpoint.bin (same scene and --set; "
+                   "--steps gives a new total)")
+      ->check(CLI::ExistingDirectory);
   run_cmd->add_option("--out", run.out, "Output directory (default: runs/<scene name>)");
   run_cmd->add_option("--set", run.sets, "Override a scene key, e.g. --set contact.mu=0.3")
       ->type_name("KEY=VALUE");
@@ -42,7 +46,12 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) {
       run.progress = !quiet;
-      if (run.out.empty()) {
+      if (run.scene.empty() == run.resume.empty())
+        throw hf::InputError("run: give a scene file, or --resume DIR (not both)");
+      if (!run.resume.empty() && (!run.out.empty() || !run.sets.empty()))
+        throw hf::InputError("run --resume: the directory, scene and --set come from the "
+                             "checkpoint; --out and --set are not allowed");
+      if (run.out.empty() && run.resume.empty()) {
         std::string base = run.scene.substr(run.scene.find_last_of('/') + 1);
         run.out = "runs/" + base.substr(0, base.find('.'));
       }
@@ -52,7 +61,7 @@ int main(int argc, char** argv) {
                  summary["scene"].get<std::string>(), summary["particles"].get<std::size_t>(),
                  summary["steps"].get<std::int64_t>(), summary["wall_seconds"].get<double>(),
                  summary["particle_steps_per_second"].get<double>(), summary["threads"].get<int>(),
-                 run.out);
+                 run.resume.empty() ? run.out : run.resume);
     } else if (*info_cmd) {
       const auto info = hf::scene_info(info_scene, info_sets);
       if (info_json)

@@ -116,10 +116,7 @@ void Hopper::counters(Counters& out) const {
 void Hopper::write_state(std::ostream& out) const {
   std::ostringstream engine;
   engine << m_rng.engine_const();
-  const std::string text = engine.str();
-  const std::uint64_t size = text.size();
-  write_pod(out, size);
-  out.write(text.data(), static_cast<std::streamsize>(size));
+  write_string(out, engine.str());
   write_pod(out, m_owed);
   write_pod(out, m_inserted);
   write_pod(out, m_mass_in);
@@ -127,13 +124,11 @@ void Hopper::write_state(std::ostream& out) const {
 }
 
 void Hopper::read_state(std::istream& in) {
-  std::uint64_t size = 0;
-  read_pod(in, size);
-  if (size > (1u << 20)) throw std::runtime_error("hopper state: bad generator size");
-  std::string text(size, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
+  std::string text;
+  read_string(in, text);
   std::istringstream engine(text);
   engine >> m_rng.engine();
+  if (!engine) throw std::runtime_error("corrupt hopper generator state");
   read_pod(in, m_owed);
   read_pod(in, m_inserted);
   read_pod(in, m_mass_in);

@@ -7,6 +7,7 @@
 // result is bit-identical for any number of threads.
 #include "contact/ContactLaw.hpp"
 #include "contact/ContactPass.hpp"
+#include "core/BinaryIO.hpp"
 
 #include <cmath>
 #include <istream>
@@ -52,21 +53,12 @@ public:
   std::size_t buffer_bytes() const override { return m_buffer.capacity() * sizeof(double); }
 
   void write_history(std::ostream& out) const override {
-    for (const auto* h : {&m_pair_history, &m_wall_history}) {
-      const std::uint64_t count = h->size();
-      out.write(reinterpret_cast<const char*>(&count), sizeof count);
-      out.write(reinterpret_cast<const char*>(h->data()),
-                static_cast<std::streamsize>(count * sizeof(double)));
-    }
+    write_vector(out, m_pair_history);
+    write_vector(out, m_wall_history);
   }
   void read_history(std::istream& in) override {
-    for (auto* h : {&m_pair_history, &m_wall_history}) {
-      std::uint64_t count = 0;
-      in.read(reinterpret_cast<char*>(&count), sizeof count);
-      h->resize(count);
-      in.read(reinterpret_cast<char*>(h->data()),
-              static_cast<std::streamsize>(count * sizeof(double)));
-    }
+    read_vector(in, m_pair_history);
+    read_vector(in, m_wall_history);
   }
 
 private:

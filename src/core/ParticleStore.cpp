@@ -1,5 +1,7 @@
 #include "core/ParticleStore.hpp"
 
+#include "core/BinaryIO.hpp"
+
 #include <numbers>
 
 namespace hf {
@@ -69,6 +71,35 @@ std::size_t ParticleStore::count_free() const {
   for (auto s : state)
     n += s == ParticleState::free;
   return n;
+}
+
+void ParticleStore::write(std::ostream& out) const {
+  for (const auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
+                        &radius, &mass, &inv_mass, &inv_inertia})
+    write_vector(out, *a);
+  write_vector(out, material);
+  write_vector(out, state);
+  write_vector(out, id);
+  write_vector(out, m_index_of_id);
+  write_pod(out, m_next_id);
+}
+
+void ParticleStore::read(std::istream& in) {
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &mass, &inv_mass, &inv_inertia})
+    read_vector(in, *a);
+  read_vector(in, material);
+  read_vector(in, state);
+  read_vector(in, id);
+  read_vector(in, m_index_of_id);
+  read_pod(in, m_next_id);
+  const std::size_t n = x.size();
+  for (const auto* a : {&y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                        &mass, &inv_mass, &inv_inertia})
+    if (a->size() != n) throw std::runtime_error("particle arrays of different lengths");
+  if (material.size() != n || state.size() != n || id.size() != n ||
+      m_index_of_id.size() != static_cast<std::size_t>(m_next_id))
+    throw std::runtime_error("particle arrays of different lengths");
 }
 
 } // namespace hf

@@ -4,6 +4,8 @@
 #include "core/Vec3.hpp"
 
 #include <cstdint>
+#include <istream>
+#include <ostream>
 #include <vector>
 
 namespace hf {
@@ -47,6 +49,9 @@ struct ParticleStore {
   // Index of a stable id, or -1 if absent.
   std::int64_t index_of(std::int64_t stable_id) const;
   std::size_t count_free() const;
+  // Every array and the id bookkeeping, bit for bit (checkpoints).
+  void write(std::ostream& out) const;
+  void read(std::istream& in);
 
 private:
   std::vector<std::int64_t> m_index_of_id; // stable id -> index, -1 when gone

@@ -99,6 +99,22 @@ AppendableDoubles::AppendableDoubles(hid_t parent, const std::string& name, hsiz
                  H5Dclose, ("create dataset " + name).c_str());
 }
 
+AppendableDoubles AppendableDoubles::open(hid_t parent, const std::string& name, hsize_t keep) {
+  AppendableDoubles a;
+  a.m_set = Handle(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose,
+                   ("open dataset " + name).c_str());
+  Handle space(H5Dget_space(a.m_set.get()), H5Sclose, "get a dataspace");
+  hsize_t dims[2] = {0, 0};
+  const int rank = H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+  a.m_columns = rank == 2 ? dims[1] : 0;
+  a.m_rows = std::min(dims[0], keep);
+  if (a.m_rows < dims[0]) {
+    const hsize_t cut[2] = {a.m_rows, a.m_columns};
+    check(H5Dset_extent(a.m_set.get(), cut), "truncate a dataset");
+  }
+  return a;
+}
+
 void AppendableDoubles::append(const double* rows, hsize_t count) {
   if (count == 0) return;
   const int rank = m_columns == 0 ? 1 : 2;

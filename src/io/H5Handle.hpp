@@ -63,6 +63,8 @@ class AppendableDoubles {
 public:
   AppendableDoubles() = default;
   AppendableDoubles(hid_t parent, const std::string& name, hsize_t columns);
+  // Opens one that exists (a resumed run) and keeps its first `keep` rows at most.
+  static AppendableDoubles open(hid_t parent, const std::string& name, hsize_t keep);
   void append(const double* rows, hsize_t count); // count rows of `columns` values
   hsize_t rows() const { return m_rows; }
 

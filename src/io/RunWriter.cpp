@@ -1,5 +1,7 @@
 #include "io/RunWriter.hpp"
 
+#include "core/BinaryIO.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -39,11 +41,16 @@ h5::Handle file_access() {
 }
 } // namespace
 
-RunWriter::RunWriter(const RunWriterParams& p, const SeriesStore& series)
+RunWriter::RunWriter(const RunWriterParams& p, const SeriesStore& series, bool resume)
     : m_p(p), m_series(series) {
   std::filesystem::create_directories(p.dir);
   const std::string path = p.dir + "/run.h5";
   h5::Handle fapl = file_access();
+  if (resume) {
+    m_file = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose,
+                        ("open " + path + " to continue it").c_str());
+    return;
+  }
   m_file = h5::Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
                       ("create " + path).c_str());
   {
@@ -56,7 +63,62 @@ RunWriter::RunWriter(const RunWriterParams& p, const SeriesStore& series)
   h5::create_group(m_file.get(), "spacetime");
   h5::create_group(m_file.get(), "profiles");
   flush();
-  write_xdmf();
+}
+
+void RunWriter::write_state(std::ostream& out) const {
+  write_pod(out, m_last_frame_step);
+  write_pod(out, static_cast<std::uint64_t>(m_frames.size()));
+  for (const auto& f : m_frames) {
+    write_pod(out, f.time);
+    write_pod(out, static_cast<std::uint64_t>(f.count));
+  }
+}
+
+void RunWriter::read_state(std::istream& in) {
+  read_pod(in, m_last_frame_step);
+  std::uint64_t n = 0;
+  read_pod(in, n);
+  m_frames.resize(n);
+  for (auto& f : m_frames) {
+    std::uint64_t count = 0;
+    read_pod(in, f.time);
+    read_pod(in, count);
+    f.count = count;
+  }
+  reconcile();
+}
+
+void RunWriter::reconcile() {
+  // Frames written after the checkpoint go; the run writes them again.
+  h5::Handle frames = h5::open_group(m_file.get(), "frames");
+  for (std::size_t k = m_frames.size();; ++k) {
+    const std::string name = frame_name(k);
+    if (H5Lexists(frames.get(), name.c_str(), H5P_DEFAULT) <= 0) break;
+    h5::check(H5Ldelete(frames.get(), name.c_str(), H5P_DEFAULT), "drop a later frame");
+  }
+  // Series: keep the rows the checkpoint's store holds; write_series() appends the rest.
+  for (const auto& [name, ser] : m_series.series()) {
+    h5::Handle parent = h5::open_group(m_file.get(), "series");
+    if (H5Lexists(parent.get(), name.c_str(), H5P_DEFAULT) <= 0) continue;
+    h5::Handle g = h5::open_group(parent.get(), name);
+    const hsize_t keep = ser.t.size();
+    m_series_sets.emplace(name, SeriesSets{h5::AppendableDoubles::open(g.get(), "t", keep),
+                                           h5::AppendableDoubles::open(g.get(), "value", keep)});
+  }
+  for (const auto& [name, grid] : m_series.grids()) {
+    const bool spacetime = name == "h_m";
+    h5::Handle parent = h5::open_group(m_file.get(), spacetime ? "spacetime" : "profiles");
+    const std::string group = spacetime ? "h" : name;
+    if (H5Lexists(parent.get(), group.c_str(), H5P_DEFAULT) <= 0) continue;
+    h5::Handle g = h5::open_group(parent.get(), group);
+    const hsize_t keep = grid.t.size();
+    m_grid_sets.emplace(
+        name, GridSets{h5::AppendableDoubles::open(g.get(), "t", keep),
+                       h5::AppendableDoubles::open(g.get(), spacetime ? "h" : "value", keep)});
+  }
+  // Rows the file lacks (written to the store after the last flush) follow now.
+  write_series();
+  flush();
 }
 
 RunWriter::~RunWriter() = default;

@@ -25,11 +25,17 @@ struct RunWriterParams {
 
 class RunWriter final : public Observer {
 public:
-  RunWriter(const RunWriterParams& p, const SeriesStore& series);
+  // resume: open DIR/run.h5 as left by an earlier run; read_state() then
+  // drops what was written after the checkpoint.
+  RunWriter(const RunWriterParams& p, const SeriesStore& series, bool resume = false);
   ~RunWriter() override;
   std::int64_t interval() const override;
   void observe(const Simulation& sim) override;
   void results(const Simulation&, Results&) const override {}
+  std::string name() const override { return "hdf5"; }
+  bool resumable() const override { return true; }
+  void write_state(std::ostream& out) const override;
+  void read_state(std::istream& in) override;
   // Writes the final state as a frame (when frames are on) and flushes.
   void finish(const Simulation& sim);
   std::size_t frames_written() const { return m_frames.size(); }
@@ -39,6 +45,8 @@ private:
   void write_series();
   void write_xdmf() const;
   void flush();
+  // After a resume: drop frames and series rows written after the checkpoint.
+  void reconcile();
 
   struct FrameInfo {
     double time;

@@ -28,6 +28,7 @@ public:
   PairCollisionObserver(std::int64_t id_a, std::int64_t id_b) : m_a(id_a), m_b(id_b) {}
   void observe(const Simulation& sim) override;
   void results(const Simulation& sim, Results& out) const override;
+  std::string name() const override { return "pair_collision"; }
 
 private:
   std::int64_t m_a, m_b;
@@ -39,6 +40,7 @@ public:
   WallCollisionObserver(std::int64_t id, std::size_t wall) : m_id(id), m_wall(wall) {}
   void observe(const Simulation& sim) override;
   void results(const Simulation& sim, Results& out) const override;
+  std::string name() const override { return "wall_collision"; }
 
 private:
   std::int64_t m_id;

@@ -44,6 +44,8 @@ public:
   std::int64_t interval() const override { return m_p.interval_steps; }
   void observe(const Simulation& sim) override;
   void results(const Simulation& sim, Results& out) const override;
+  std::string name() const override { return "heap"; }
+  bool resumable() const override { return true; } // its series live in the SeriesStore
 
   struct Measure {
     double static_grains = 0, area_count = 0, area_profile = 0;

@@ -4,6 +4,8 @@
 #include "sim/Simulation.hpp"
 
 #include <cstdint>
+#include <istream>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +22,12 @@ public:
   virtual void observe(const Simulation& sim) = 0;
   // Called once with the final state.
   virtual void results(const Simulation& sim, Results& out) const = 0;
+  // Checkpoints: an observer that can carry its state across a resume says
+  // so and writes what its later results depend on.
+  virtual bool resumable() const { return false; }
+  virtual std::string name() const = 0;
+  virtual void write_state(std::ostream&) const {}
+  virtual void read_state(std::istream&) {}
 };
 
 } // namespace hf

@@ -1,5 +1,7 @@
 #include "observe/OutflowObserver.hpp"
 
+#include "core/BinaryIO.hpp"
+
 namespace hf {
 namespace {
 double counter(const Counters& c, const std::string& name) {
@@ -29,6 +31,17 @@ void OutflowObserver::observe(const Simulation& sim) {
 
 void OutflowObserver::results(const Simulation&, Results& out) const {
   out.emplace_back("q_out_final", m_last_q);
+}
+
+void OutflowObserver::write_state(std::ostream& out) const {
+  write_pod(out, m_last_t);
+  write_pod(out, m_last_m);
+  write_pod(out, m_last_q);
+}
+void OutflowObserver::read_state(std::istream& in) {
+  read_pod(in, m_last_t);
+  read_pod(in, m_last_m);
+  read_pod(in, m_last_q);
 }
 
 } // namespace hf

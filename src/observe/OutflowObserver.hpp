@@ -14,6 +14,10 @@ public:
   std::int64_t interval() const override { return m_interval; }
   void observe(const Simulation& sim) override;
   void results(const Simulation& sim, Results& out) const override;
+  std::string name() const override { return "outflow"; }
+  bool resumable() const override { return true; }
+  void write_state(std::ostream& out) const override;
+  void read_state(std::istream& in) override;
 
 private:
   std::int64_t m_interval;

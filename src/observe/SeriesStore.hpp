@@ -1,6 +1,8 @@
 #pragma once
 // Time series that observers record, shared with the writers (HDF5, summary):
 // scalar series by name, and one space-time grid per name (rows over time).
+#include "core/BinaryIO.hpp"
+
 #include <map>
 #include <string>
 #include <vector>
@@ -33,6 +35,46 @@ public:
     g.rows.push_back(std::move(row));
   }
   const std::map<std::string, Series>& series() const { return m_series; }
+  void write(std::ostream& out) const {
+    write_pod(out, static_cast<std::uint64_t>(m_series.size()));
+    for (const auto& [name, s] : m_series) {
+      write_string(out, name);
+      write_vector(out, s.t);
+      write_vector(out, s.value);
+    }
+    write_pod(out, static_cast<std::uint64_t>(m_grids.size()));
+    for (const auto& [name, g] : m_grids) {
+      write_string(out, name);
+      write_vector(out, g.x);
+      write_vector(out, g.t);
+      for (const auto& r : g.rows)
+        write_vector(out, r);
+    }
+  }
+  void read(std::istream& in) {
+    m_series.clear();
+    m_grids.clear();
+    std::uint64_t n = 0;
+    read_pod(in, n);
+    for (std::uint64_t k = 0; k < n; ++k) {
+      std::string name;
+      read_string(in, name);
+      Series& s = m_series[name];
+      read_vector(in, s.t);
+      read_vector(in, s.value);
+    }
+    read_pod(in, n);
+    for (std::uint64_t k = 0; k < n; ++k) {
+      std::string name;
+      read_string(in, name);
+      Grid& g = m_grids[name];
+      read_vector(in, g.x);
+      read_vector(in, g.t);
+      g.rows.resize(g.t.size());
+      for (auto& r : g.rows)
+        read_vector(in, r);
+    }
+  }
   const std::map<std::string, Grid>& grids() const { return m_grids; }
 
 private:

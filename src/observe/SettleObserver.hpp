@@ -13,6 +13,8 @@ public:
   std::int64_t interval() const override { return std::numeric_limits<std::int64_t>::max(); }
   void observe(const Simulation&) override {}
   void results(const Simulation& sim, Results& out) const override;
+  std::string name() const override { return "settle"; }
+  bool resumable() const override { return true; } // reads only the final state
 
 private:
   Vec3 m_min, m_max;

@@ -14,6 +14,7 @@ public:
   std::int64_t interval() const override { return std::numeric_limits<std::int64_t>::max(); }
   void observe(const Simulation& sim) override;
   void results(const Simulation& sim, Results& out) const override;
+  std::string name() const override { return "speed_ratio"; }
 
 private:
   std::int64_t m_id;

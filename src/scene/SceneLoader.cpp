@@ -276,6 +276,7 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
   if (auto out = top.table("output")) {
     s.frames_every_s = out->number_or("frames_every_s", 0.0, Range::non_negative());
     s.flush_every_s = out->number_or("flush_every_s", 0.5, Range::positive());
+    s.checkpoint_every_s = out->number_or("checkpoint_every_s", 0.0, Range::non_negative());
     out->finish();
   }
   if (auto ob = top.table("observe")) {

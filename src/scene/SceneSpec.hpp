@@ -131,6 +131,7 @@ struct SceneSpec {
   int boundary_every = 100;       // hopper and outlet act every this many steps
   double frames_every_s = 0;      // [s] frames into run.h5; 0: none
   double flush_every_s = 0.5;     // [s] series written to run.h5 at least this often
+  double checkpoint_every_s = 0;  // [s] checkpoints; 0: every tenth of the run
   ObserveSpec observe;
 };
 

@@ -1,5 +1,6 @@
 #include "sim/Simulation.hpp"
 
+#include "core/BinaryIO.hpp"
 #include "core/Sha256.hpp"
 #include "integrate/VelocityVerlet.hpp"
 
@@ -169,6 +170,61 @@ std::size_t Simulation::memory_bytes() const {
   b += (m_wall_list.row_start.capacity()) * 4 + m_wall_list.wall.capacity() * 2;
   b += m_contact->history_bytes() + m_contact->buffer_bytes();
   return b;
+}
+
+void Simulation::write_state(std::ostream& out) const {
+  m_store.write(out);
+  write_pod(out, m_time);
+  write_pod(out, m_step);
+  write_pod(out, m_rebuilds);
+  write_pod(out, m_last_boundary_time);
+  write_vector(out, m_ref_x);
+  write_vector(out, m_ref_y);
+  write_vector(out, m_ref_z);
+  const std::uint64_t pairs = m_pairs.pairs(), walls = m_wall_list.candidates();
+  write_pod(out, pairs);
+  write_pod(out, walls);
+  m_contact->write_history(out);
+  for (const auto& b : m_boundaries)
+    b->write_state(out);
+}
+
+void Simulation::read_state(std::istream& in) {
+  m_store.read(in);
+  read_pod(in, m_time);
+  read_pod(in, m_step);
+  read_pod(in, m_rebuilds);
+  read_pod(in, m_last_boundary_time);
+  read_vector(in, m_ref_x);
+  read_vector(in, m_ref_y);
+  read_vector(in, m_ref_z);
+  const std::size_t n = m_store.size();
+  if (m_ref_x.size() != n || m_ref_y.size() != n || m_ref_z.size() != n)
+    throw std::runtime_error("reference positions do not match the particles");
+  std::uint64_t pairs = 0, walls = 0;
+  read_pod(in, pairs);
+  read_pod(in, walls);
+  // Rebuild the lists exactly as they were: at the reference positions, in
+  // the saved order, without sorting or wrapping.
+  std::vector<double> x = m_store.x, y = m_store.y, z = m_store.z;
+  m_store.x = m_ref_x;
+  m_store.y = m_ref_y;
+  m_store.z = m_ref_z;
+  const double cell = 2.0 * std::max(m_r_max_hint, max_radius(m_store)) + m_skin;
+  m_grid.bin(m_store, cell, m_box);
+  m_pairs = PairList{};
+  m_wall_list = WallList{};
+  build_pair_list(m_store, m_grid, m_skin, m_box, m_pairs);
+  build_wall_list(m_store, m_walls, m_skin, m_wall_list);
+  m_store.x.swap(x);
+  m_store.y.swap(y);
+  m_store.z.swap(z);
+  if (m_pairs.pairs() != pairs || m_wall_list.candidates() != walls)
+    throw std::runtime_error("the neighbour lists rebuilt from the saved reference positions "
+                             "differ from the saved ones (another scene or build?)");
+  m_contact->read_history(in);
+  for (auto& b : m_boundaries)
+    b->read_state(in);
 }
 
 } // namespace hf

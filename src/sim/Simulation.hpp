@@ -10,7 +10,9 @@
 #include "neighbor/NeighborList.hpp"
 
 #include <cstdint>
+#include <istream>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,13 @@ public:
   // in stable-id order (independent of the internal sort).
   std::string state_sha256() const;
   std::size_t memory_bytes() const;
+  // Everything the next step depends on: particles (with this step's forces),
+  // time, counters, the reference positions of the last rebuild, contact
+  // history and the boundary operators' state. read_state() rebuilds the
+  // neighbour lists from the saved reference positions, which gives the same
+  // lists (the build is deterministic), so a resumed run continues bit for bit.
+  void write_state(std::ostream& out) const;
+  void read_state(std::istream& in);
 
 private:
   void compute_forces();

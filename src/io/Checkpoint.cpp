@@ -1,0 +1,146 @@
+#include "io/Checkpoint.hpp"
+
+#include "core/BinaryIO.hpp"
+#include "core/Error.hpp"
+#include "core/Sha256.hpp"
+
+#include <fmt/core.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace hf {
+namespace {
+constexpr char kMagic[8] = {'H', 'F', 'C', 'K', 'P', 'T', '1', '\n'};
+constexpr std::size_t kDigest = 64; // hex SHA-256
+
+std::string digest(const std::string& payload) {
+  Sha256 h;
+  h.update(payload.data(), payload.size());
+  return h.hex_digest();
+}
+
+void write_header(std::ostream& out, const CheckpointHeader& h) {
+  write_string(out, h.scene);
+  write_pod(out, static_cast<std::uint64_t>(h.sets.size()));
+  for (const auto& s : h.sets)
+    write_string(out, s);
+  write_pod(out, h.total_steps);
+  write_pod(out, h.step);
+}
+
+CheckpointHeader read_header(std::istream& in) {
+  CheckpointHeader h;
+  read_string(in, h.scene);
+  std::uint64_t n = 0;
+  read_pod(in, n);
+  if (n > 10000) throw std::runtime_error("corrupt override count");
+  h.sets.resize(n);
+  for (auto& s : h.sets)
+    read_string(in, s);
+  read_pod(in, h.total_steps);
+  read_pod(in, h.step);
+  return h;
+}
+
+// The payload of a checked file, or RunError naming what is wrong.
+std::string read_payload(const std::string& dir) {
+  const std::string path = checkpoint_path(dir);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RunError(fmt::format("{}: no checkpoint to resume from", path));
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string file = buf.str();
+  if (file.size() < sizeof kMagic || file.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0)
+    throw RunError(fmt::format("{}: not a heapflow checkpoint (bad magic)", path));
+  std::uint64_t size = 0;
+  if (file.size() < sizeof kMagic + sizeof size)
+    throw RunError(fmt::format("{}: truncated ({} bytes)", path, file.size()));
+  std::memcpy(&size, file.data() + sizeof kMagic, sizeof size);
+  const std::size_t expect = sizeof kMagic + sizeof size + size + kDigest;
+  if (file.size() != expect)
+    throw RunError(fmt::format("{}: truncated or padded: {} bytes where the header says {}", path,
+                               file.size(), expect));
+  std::string payload = file.substr(sizeof kMagic + sizeof size, size);
+  if (digest(payload) != file.substr(expect - kDigest))
+    throw RunError(fmt::format("{}: corrupted: the SHA-256 of its content does not match", path));
+  return payload;
+}
+} // namespace
+
+std::string checkpoint_path(const std::string& dir) {
+  return dir + "/checkpoint.bin";
+}
+
+void write_checkpoint(const std::string& dir, const CheckpointHeader& header, const Simulation& sim,
+                      const SeriesStore& series,
+                      const std::vector<std::unique_ptr<Observer>>& observers) {
+  std::ostringstream body;
+  write_header(body, header);
+  write_pod(body, static_cast<std::uint64_t>(observers.size()));
+  for (const auto& o : observers)
+    write_string(body, o->name());
+  sim.write_state(body);
+  series.write(body);
+  for (const auto& o : observers)
+    o->write_state(body);
+  const std::string payload = body.str();
+  const std::string path = checkpoint_path(dir), tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(kMagic, sizeof kMagic);
+    write_pod(out, static_cast<std::uint64_t>(payload.size()));
+    out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+    const std::string d = digest(payload);
+    out.write(d.data(), static_cast<std::streamsize>(d.size()));
+    out.flush();
+    if (!out) throw RunError(fmt::format("{}: cannot write the checkpoint", tmp));
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+CheckpointHeader read_checkpoint_header(const std::string& dir) {
+  std::istringstream in(read_payload(dir));
+  try {
+    return read_header(in);
+  } catch (const std::exception& e) {
+    throw RunError(fmt::format("{}: {}", checkpoint_path(dir), e.what()));
+  }
+}
+
+void read_checkpoint(const std::string& dir, Simulation& sim, SeriesStore& series,
+                     const std::vector<std::unique_ptr<Observer>>& observers) {
+  const std::string path = checkpoint_path(dir);
+  std::istringstream in(read_payload(dir));
+  try {
+    read_header(in);
+    std::uint64_t n = 0;
+    read_pod(in, n);
+    if (n != observers.size())
+      throw std::runtime_error(
+          fmt::format("it holds {} observers, the scene makes {}", n, observers.size()));
+    for (const auto& o : observers) {
+      std::string name;
+      read_string(in, name);
+      if (name != o->name())
+        throw std::runtime_error(
+            fmt::format("observer \"{}\" where the scene has \"{}\"", name, o->name()));
+      if (!o->resumable())
+        throw std::runtime_error(fmt::format("observer \"{}\" cannot resume", name));
+    }
+    sim.read_state(in);
+    series.read(in);
+    for (const auto& o : observers)
+      o->read_state(in);
+    if (in.peek() != std::char_traits<char>::eof())
+      throw std::runtime_error("bytes left over after the state");
+  } catch (const RunError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw RunError(fmt::format("{}: cannot resume: {}", path, e.what()));
+  }
+}
+
+} // namespace hf

@@ -1,0 +1,98 @@
+// Checkpoints: N steps, resume, N steps give the state of 2N steps in one go,
+// bit for bit; a damaged checkpoint stops the resume with a clear error.
+#include "support/TestSupport.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace hf {
+namespace {
+
+nlohmann::json summary(const std::string& dir) {
+  return nlohmann::json::parse(test::slurp(dir + "/summary.json"));
+}
+
+void run_ok(const std::string& args) {
+  const auto r = test::heapflow(args + " --quiet --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+}
+
+// Runs 2N steps in one go and N + resume + N, and compares the final states.
+void expect_resume_is_exact(const std::string& scene, int n) {
+  const std::string whole = "/tmp/hf_ckpt_whole_" + scene, split = "/tmp/hf_ckpt_split_" + scene;
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(split);
+  const std::string file = test::scene_path(scene);
+  run_ok("run " + file + " --out " + whole + " --steps " + std::to_string(2 * n));
+  run_ok("run " + file + " --out " + split + " --steps " + std::to_string(n));
+  const std::string half = summary(split)["state_sha256"];
+  run_ok("run --resume " + split + " --steps " + std::to_string(2 * n));
+  const auto a = summary(whole), b = summary(split);
+  EXPECT_EQ(b["resumed_from_step"].get<int>(), n);
+  EXPECT_EQ(b["steps"].get<int>(), 2 * n);
+  EXPECT_NE(half, a["state_sha256"]) << "the state must have changed after the checkpoint";
+  EXPECT_EQ(a["state_sha256"], b["state_sha256"]);
+  EXPECT_EQ(a["particles"], b["particles"]);
+}
+
+std::string fresh_checkpoint() {
+  const std::string dir = "/tmp/hf_ckpt_damaged";
+  std::filesystem::remove_all(dir);
+  run_ok("run " + test::scene_path("ssh_quick") + " --out " + dir + " --steps 3000");
+  return dir;
+}
+
+void expect_resume_fails(const std::string& dir, const std::string& message) {
+  const auto r = test::heapflow("run --resume " + dir + " --steps 6000 --quiet");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+} // namespace
+
+TEST(Checkpoint, ResumeIsBitIdenticalWithHopperOutletAndRoughBase) {
+  expect_resume_is_exact("ssh_quick", 12000);
+}
+
+TEST(Checkpoint, ResumeIsBitIdenticalWithTangentialAndRollingHistory) {
+  // settle_box: Cundall-Strack springs on pairs and walls, mid-pour.
+  expect_resume_is_exact("settle_box", 6000);
+}
+
+TEST(Checkpoint, TruncatedFileIsRefused) {
+  const std::string dir = fresh_checkpoint();
+  const auto path = dir + "/checkpoint.bin";
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
+  expect_resume_fails(dir, "truncated");
+}
+
+TEST(Checkpoint, CorruptedByteIsRefused) {
+  const std::string dir = fresh_checkpoint();
+  std::fstream f(dir + "/checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(1000);
+  char c = 0;
+  f.read(&c, 1);
+  c = static_cast<char>(c ^ 0x10);
+  f.seekp(1000);
+  f.write(&c, 1);
+  f.close();
+  expect_resume_fails(dir, "corrupted");
+}
+
+TEST(Checkpoint, NotACheckpointIsRefused) {
+  const std::string dir = fresh_checkpoint();
+  std::ofstream(dir + "/checkpoint.bin") << "hello";
+  expect_resume_fails(dir, "not a heapflow checkpoint");
+}
+
+TEST(Checkpoint, ObserverWithoutResumableStateIsRefused) {
+  const std::string dir = "/tmp/hf_ckpt_collision";
+  std::filesystem::remove_all(dir);
+  run_ok("run " + test::scene_path("binary_collision") + " --out " + dir + " --steps 100");
+  expect_resume_fails(dir, "observer \"pair_collision\" cannot resume");
+}
+
+} // namespace hf
