@@ -1,5 +1,6 @@
 // heapflow: the command line (design.md, "Interfaces others rely on").
 #include "app/RunCommand.hpp"
+#include "app/SeriesCommand.hpp"
 #include "core/Error.hpp"
 
 #include <CLI/CLI.hpp>
@@ -13,7 +14,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   hf::RunOptions run;
-  auto* run_cmd = app.add_subcommand("run", "Run a scene and write DIR/summary.json");
+  auto* run_cmd = app.add_subcommand(
+      "run", "Run a scene; write DIR/summary.json, series.json, run.h5, run.xdmf, checkpoint.bin");
   run_cmd->add_option("scene", run.scene, "Scene file (TOML); not with --resume")
       ->check(CLI::ExistingFile);
   run_cmd
@@ -42,6 +44,17 @@ int main(int argc, char** argv) {
   info_cmd->add_option("--set", info_sets, "Override a scene key")->type_name("KEY=VALUE");
   info_cmd->add_flag("--json", info_json, "Print JSON");
 
+  std::string series_dir;
+  std::vector<std::string> series_names;
+  int series_every = 1;
+  auto* series_cmd = app.add_subcommand(
+      "series", "Print recorded series of a run directory as a table (from DIR/series.json)");
+  series_cmd->add_option("dir", series_dir, "Run directory")->required();
+  series_cmd->add_option("names", series_names, "Series names, e.g. heap_area_m2 phi_deg")
+      ->required();
+  series_cmd->add_option("--every", series_every, "Print every K-th sample (and the last)")
+      ->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) {
@@ -62,6 +75,8 @@ int main(int argc, char** argv) {
                  summary["steps"].get<std::int64_t>(), summary["wall_seconds"].get<double>(),
                  summary["particle_steps_per_second"].get<double>(), summary["threads"].get<int>(),
                  run.resume.empty() ? run.out : run.resume);
+    } else if (*series_cmd) {
+      std::cout << hf::series_table(series_dir, series_names, series_every);
     } else if (*info_cmd) {
       const auto info = hf::scene_info(info_scene, info_sets);
       if (info_json)

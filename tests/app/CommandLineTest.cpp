@@ -12,7 +12,10 @@ TEST(CommandLine, HelpListsTheCommands) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("run"), std::string::npos);
   EXPECT_NE(r.out.find("info"), std::string::npos);
-  EXPECT_EQ(test::heapflow("run --help").exit_code, 0);
+  EXPECT_NE(r.out.find("series"), std::string::npos);
+  const auto run = test::heapflow("run --help");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.out.find("--resume"), std::string::npos);
 }
 
 TEST(CommandLine, InfoListsExactlyThePassesThatRun) {
@@ -64,6 +67,39 @@ TEST(CommandLine, BadOverrideIsAOneLineError) {
       r.err.find("error: --set contact.restitution=2: contact.restitution: 2 is out of range"),
       std::string::npos)
       << r.err;
+}
+
+} // namespace hf
+
+namespace hf {
+
+TEST(CommandLine, SeriesPrintsTheRecordedSeriesAsATable) {
+  const std::string dir = "/tmp/hf_cli_series";
+  const std::string channel = std::string(HEAPFLOW_SOURCE_DIR) + "/tests/scenes/good_channel.toml";
+  ASSERT_EQ(test::heapflow("run " + channel + " --quiet --out " + dir).exit_code, 0);
+  const auto r = test::heapflow("series " + dir + " heap_area_m2 m_out_kg");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("       t_s", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("heap_area_m2"), std::string::npos);
+  // good_channel observes every 0.01 s up to 0.05 s (6 samples), then the
+  // final state a few steps later (0.05 s is not a whole number of steps),
+  // under the header.
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 8) << r.out;
+  const auto bad = test::heapflow("series " + dir + " no_such_series");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("no series \"no_such_series\" (recorded: "), std::string::npos) << bad.err;
+}
+
+TEST(CommandLine, ResumeWithoutACheckpointIsAOneLineError) {
+  std::filesystem::create_directories("/tmp/hf_cli_empty_dir");
+  std::filesystem::remove("/tmp/hf_cli_empty_dir/checkpoint.bin");
+  const auto r = test::heapflow("run --resume /tmp/hf_cli_empty_dir");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("no checkpoint to resume from"), std::string::npos) << r.err;
+  const auto both =
+      test::heapflow("run " + test::scene_path("wall_bounce") + " --resume /tmp/hf_cli_empty_dir");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("not both"), std::string::npos) << both.err;
 }
 
 } // namespace hf
