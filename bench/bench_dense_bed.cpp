@@ -25,7 +25,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// A fresh simulation of `store` with the scene's benchmark law and box walls
+// A fresh simulation of `store` (at rest) with the scene's law and box walls
 // stretched to `length_x`.
 std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantities& d,
                                      const ParticleStore& store, double length_x) {
@@ -90,27 +90,37 @@ int main(int argc, char** argv) {
   const SceneSpec spec = load_scene(scene);
   const BuiltScene bench = build(spec);
 
-  // Pour and settle with contacts 100x softer (t_c 10x longer, so 10x fewer
-  // steps per simulated second) and strong damping; not timed.
-  fmt::print("settling {} grains ({} steps, k_n = 100 N/m, e = 0.1) ...\n", bench.derived.particles,
-             settle_steps);
-  const SceneSpec soft = load_scene(scene, {"contact.k_n=100", "contact.restitution=0.1"});
-  BuiltScene settle = build(soft);
+  // Pour with contacts 100x softer (t_c 10x longer, so 10x fewer steps per
+  // simulated second) and strong damping, then stiffen in steps of 10 so the
+  // overlaps shrink gradually instead of blowing the bed apart; not timed.
+  fmt::print("settling {} grains ({} steps at k_n = 100 N/m, then 1e3 and 1e4, e = 0.1) ...\n",
+             bench.derived.particles, settle_steps);
   omp_set_num_threads(omp_get_num_procs());
   const auto t_settle = std::chrono::steady_clock::now();
-  settle.sim->step(settle_steps);
+  const SceneSpec soft = load_scene(scene, {"contact.k_n=100", "contact.restitution=0.1"});
+  BuiltScene pour = build(soft);
+  pour.sim->step(settle_steps);
+  std::unique_ptr<Simulation> stage = std::move(pour.sim);
+  for (const char* k_n : {"contact.k_n=1000", "contact.k_n=10000"}) {
+    const SceneSpec stiffer = load_scene(scene, {k_n, "contact.restitution=0.1"});
+    const BuiltScene b = build(stiffer);
+    stage = with_law(stiffer, b.derived, stage->particles(), 0.04);
+    stage->step(settle_steps / 4);
+  }
+  auto sim = with_law(spec, bench.derived, stage->particles(), 0.04);
+  sim->step(2000); // the benchmark's own damping
   double vmax = 0, top = 0;
-  const ParticleStore& bed = settle.sim->particles();
-  for (std::size_t i = 0; i < bed.size(); ++i) {
-    vmax = std::max(
-        vmax, std::sqrt(bed.vx[i] * bed.vx[i] + bed.vy[i] * bed.vy[i] + bed.vz[i] * bed.vz[i]));
-    top = std::max(top, bed.z[i]);
+  {
+    const ParticleStore& bed = sim->particles();
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+      vmax = std::max(
+          vmax, std::sqrt(bed.vx[i] * bed.vx[i] + bed.vy[i] * bed.vy[i] + bed.vz[i] * bed.vz[i]));
+      top = std::max(top, bed.z[i]);
+    }
   }
   fmt::print("settled in {:.1f} s: bed top {:.1f} mm, largest speed {:.3g} m/s\n\n",
              seconds_since(t_settle), top * 1e3, vmax);
 
-  auto sim = with_law(spec, bench.derived, bed, 0.04);
-  sim->step(2000); // let the stiffer contacts relax to their own overlaps
   const std::size_t n = sim->particles().size();
   std::size_t contacts = 0;
   {

@@ -28,3 +28,10 @@ heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.
 heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp)
 heapflow_test(io_tests 1 io/RunFileTest.cpp io/CheckpointTest.cpp)
 heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)
+
+# run.h5 read back with h5py (python3-h5py from Debian, installed by scripts/setup).
+add_test(NAME RunFile.ReadableWithH5py
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/read_run_h5.py
+                 $<TARGET_FILE:heapflow> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
+                 /tmp/hf_h5py_run)
+set_tests_properties(RunFile.ReadableWithH5py PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -12,7 +12,9 @@
 namespace hf {
 
 namespace {
-std::int64_t steps_for(double every_s, double dt) {
+// A trigger given in steps, or in simulated time rounded to whole steps.
+std::int64_t steps_for(std::int64_t every_steps, double every_s, double dt) {
+  if (every_steps > 0) return every_steps;
   return std::max<std::int64_t>(1, std::llround(every_s / dt));
 }
 } // namespace
@@ -22,14 +24,14 @@ std::vector<std::unique_ptr<Observer>> make_observers(const SceneSpec& scene, co
   const ObserveSpec& spec = scene.observe;
   std::vector<std::unique_ptr<Observer>> out;
   if (spec.outflow_every_s)
-    out.push_back(
-        std::make_unique<OutflowObserver>(steps_for(*spec.outflow_every_s, sim.dt()), series));
+    out.push_back(std::make_unique<OutflowObserver>(
+        steps_for(spec.outflow_every_steps, *spec.outflow_every_s, sim.dt()), series));
   if (spec.heap) {
     const HeapObserveSpec& h = *spec.heap;
     const double d = scene.hopper ? 2.0 * scene.hopper->radius
                                   : (scene.rough_base ? 2.0 * scene.rough_base->radius : 0.0);
     HeapParams p;
-    p.interval_steps = steps_for(h.every_s, sim.dt());
+    p.interval_steps = steps_for(h.every_steps, h.every_s, sim.dt());
     p.length = scene.channel->length;
     p.width = scene.channel->width;
     const Vec3& g = sim.gravity();

@@ -302,7 +302,10 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
     if (auto hp = ob->table("heap")) {
       if (!s.channel) hp->fail("every_s", "[observe.heap] needs a [channel]");
       HeapObserveSpec h;
-      h.every_s = hp->number("every_s", Range::positive());
+      if (hp->has("every_s") == hp->has("every_steps"))
+        hp->fail("every_s", "give exactly one of every_s [s] and every_steps");
+      h.every_s = hp->number_or("every_s", 0.0, Range::positive());
+      h.every_steps = hp->integer_or("every_steps", 0, 1, INT64_MAX);
       h.static_speed = hp->number_or("static_speed", 0.1, Range::positive());
       h.packing_fraction = hp->number_or("packing_fraction", 0.6, {0, 0.75, true, false});
       h.bin_width = hp->number_or("bin_width", 0.0, Range::positive());
@@ -317,7 +320,10 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
     }
     if (auto of = ob->table("outflow")) {
       if (!s.outlet_x) of->fail("every_s", "[observe.outflow] needs an [outlet]");
-      s.observe.outflow_every_s = of->number("every_s", Range::positive());
+      if (of->has("every_s") == of->has("every_steps"))
+        of->fail("every_s", "give exactly one of every_s [s] and every_steps");
+      s.observe.outflow_every_s = of->number_or("every_s", 0.0, Range::positive());
+      s.observe.outflow_every_steps = of->integer_or("every_steps", 0, 1, INT64_MAX);
       of->finish();
     }
     if (auto st = ob->table("settle")) {

@@ -87,7 +87,8 @@ struct HopperSpec {
 
 // [observe.heap]; zero means "derive from the channel" (build fills them).
 struct HeapObserveSpec {
-  double every_s = 0;        // trigger, simulated time [s]
+  double every_s = 0; // trigger, simulated time [s] (or every_steps)
+  std::int64_t every_steps = 0;
   double static_speed = 0.1; // [sqrt(g d)]
   double packing_fraction = 0.6;
   double bin_width = 0; // [m], default 2 d
@@ -103,7 +104,8 @@ struct ObserveSpec {
   std::optional<std::int64_t> speed_ratio;                             // particle id
   std::optional<std::pair<Vec3, Vec3>> settle_box;                     // [m]
   std::optional<HeapObserveSpec> heap;
-  std::optional<double> outflow_every_s; // [s]
+  std::optional<double> outflow_every_s; // [s] (or outflow_every_steps)
+  std::int64_t outflow_every_steps = 0;
 };
 
 struct SceneSpec {
