@@ -4,6 +4,9 @@
 // 1e3, 1e4 and 1e5 grains (cut from, or tiled side by side from, the settled
 // bed), which should stay flat if the step is O(N).
 //
+// The bed is poured at k_n = 1e3 N/m until its kinetic energy is below 1e-8 J
+// and then relaxed at the benchmark law (as ../shared/peers/bench/in.settle.lmp).
+//
 // Usage: bench_dense_bed [--steps N] [--settle-steps N]
 #include "contact/Registry.hpp"
 #include "contact/Restitution.hpp"
@@ -30,10 +33,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantities& d,
                                      const ParticleStore& store, double length_x) {
   SimulationSetup setup;
-  // Only positions, radii and masses carry over; the bed starts at rest.
+  // Positions, velocities, radii and masses carry over (contact history does not).
   for (std::size_t i = 0; i < store.size(); ++i) {
     ParticleInit p;
     p.position = Vec3(store.x[i], store.y[i], store.z[i]);
+    p.velocity = Vec3(store.vx[i], store.vy[i], store.vz[i]);
+    p.angular_velocity = Vec3(store.wx[i], store.wy[i], store.wz[i]);
     p.radius = store.radius[i];
     p.density = spec.materials[0].density;
     setup.particles.add(p);
@@ -81,7 +86,7 @@ ParticleStore reshape(const ParticleStore& bed, double box_x, double cut, int ti
 } // namespace
 
 int main(int argc, char** argv) {
-  std::int64_t steps = 5000, settle_steps = 60000;
+  std::int64_t steps = 5000, settle_steps = 200000;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--steps")) steps = std::stoll(argv[k + 1]);
     if (!std::strcmp(argv[k], "--settle-steps")) settle_steps = std::stoll(argv[k + 1]);
@@ -90,25 +95,35 @@ int main(int argc, char** argv) {
   const SceneSpec spec = load_scene(scene);
   const BuiltScene bench = build(spec);
 
-  // Pour with contacts 100x softer (t_c 10x longer, so 10x fewer steps per
-  // simulated second) and strong damping, then stiffen in steps of 10 so the
-  // overlaps shrink gradually instead of blowing the bed apart; not timed.
-  fmt::print("settling {} grains ({} steps at k_n = 100 N/m, then 1e3 and 1e4, e = 0.1) ...\n",
+  // As the peers' in.settle.lmp: pour with contacts 10x softer (t_c 3x
+  // longer) until the kinetic energy is below 1e-8 J, then switch to the
+  // benchmark law, keeping the velocities, and let it relax; not timed.
+  fmt::print("settling {} grains (k_n = 1e3 N/m until KE < 1e-8 J, at most {} steps) ...\n",
              bench.derived.particles, settle_steps);
   omp_set_num_threads(omp_get_num_procs());
   const auto t_settle = std::chrono::steady_clock::now();
-  const SceneSpec soft = load_scene(scene, {"contact.k_n=100", "contact.restitution=0.1"});
+  const SceneSpec soft = load_scene(scene, {"contact.k_n=1000"});
   BuiltScene pour = build(soft);
-  pour.sim->step(settle_steps);
+  auto kinetic = [](const ParticleStore& b) {
+    double ke = 0;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      ke += 0.5 * b.mass[i] * (b.vx[i] * b.vx[i] + b.vy[i] * b.vy[i] + b.vz[i] * b.vz[i]);
+    return ke;
+  };
+  pour.sim->step(20000);
+  for (std::int64_t done = 20000; done < settle_steps && kinetic(pour.sim->particles()) >= 1e-8;
+       done += 4000)
+    pour.sim->step(4000);
+  fmt::print("poured: {} steps, kinetic energy {:.3g} J\n", pour.sim->step_count(),
+             kinetic(pour.sim->particles()));
   std::unique_ptr<Simulation> stage = std::move(pour.sim);
-  for (const char* k_n : {"contact.k_n=1000", "contact.k_n=10000"}) {
-    const SceneSpec stiffer = load_scene(scene, {k_n, "contact.restitution=0.1"});
-    const BuiltScene b = build(stiffer);
-    stage = with_law(stiffer, b.derived, stage->particles(), 0.04);
-    stage->step(settle_steps / 4);
-  }
   auto sim = with_law(spec, bench.derived, stage->particles(), 0.04);
-  sim->step(2000); // the benchmark's own damping
+  // Relax to the stiffer contacts' overlaps: the switch releases the soft
+  // overlaps and drops the tangential springs, so the bed re-settles.
+  for (int k = 0; k < 25 && (k < 3 || kinetic(sim->particles()) >= 1e-8); ++k)
+    sim->step(4000);
+  fmt::print("relaxed at k_n = 1e4: {} steps, kinetic energy {:.3g} J\n", sim->step_count(),
+             kinetic(sim->particles()));
   double vmax = 0, top = 0;
   {
     const ParticleStore& bed = sim->particles();
