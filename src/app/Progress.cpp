@@ -7,9 +7,10 @@
 
 namespace hf {
 
-Progress::Progress(std::int64_t total_steps, double dt, bool enabled)
-    : m_total(total_steps), m_dt(dt), m_enabled(enabled), m_tty(isatty(STDERR_FILENO) != 0),
-      m_start(std::chrono::steady_clock::now()), m_last(m_start) {}
+Progress::Progress(std::int64_t total_steps, double dt, bool enabled, std::int64_t first_step)
+    : m_total(total_steps), m_first(first_step), m_dt(dt), m_enabled(enabled),
+      m_tty(isatty(STDERR_FILENO) != 0), m_start(std::chrono::steady_clock::now()),
+      m_last(m_start) {}
 
 void Progress::update(std::int64_t done) {
   if (!m_enabled) return;
@@ -34,7 +35,7 @@ void Progress::finish(std::int64_t done) {
 void Progress::print(std::int64_t done, bool final_line) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-  const double rate = elapsed > 0 ? done / elapsed : 0;
+  const double rate = elapsed > 0 ? static_cast<double>(done - m_first) / elapsed : 0;
   const double eta = rate > 0 ? (m_total - done) / rate : 0;
   const int e = static_cast<int>(eta);
   const std::string line =

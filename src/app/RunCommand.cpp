@@ -90,8 +90,19 @@ nlohmann::json run_scene(const RunOptions& options) {
     h.step = sim.step_count();
     write_checkpoint(o.out, h, sim, series, observers);
   };
+  // The last state found finite, kept to be written if a later one is not.
+  std::string last_good;
+  std::int64_t last_good_step = done;
+  auto keep_good = [&] {
+    if (o.out.empty()) return;
+    CheckpointHeader h = header;
+    h.step = sim.step_count();
+    last_good = checkpoint_bytes(h, sim, series, observers);
+    last_good_step = h.step;
+  };
+  keep_good();
 
-  Progress progress(total, sim.dt(), o.progress);
+  Progress progress(total, sim.dt(), o.progress, start_step);
   const auto start = std::chrono::steady_clock::now();
   constexpr std::int64_t progress_chunk = 500;
   while (done < total) {
@@ -100,6 +111,19 @@ nlohmann::json run_scene(const RunOptions& options) {
       until = std::min(until, std::max(d, done + 1));
     sim.step(until - done);
     done = until;
+    if (const std::int64_t bad = sim.first_nonfinite(); bad >= 0) {
+      const ParticleStore& p = sim.particles();
+      std::string saved = "no --out, so nothing was saved";
+      if (!last_good.empty()) {
+        write_checkpoint_bytes(o.out, last_good);
+        saved = fmt::format("that state is in {}", checkpoint_path(o.out));
+      }
+      throw RunError(fmt::format(
+          "non-finite state at step {} (t = {:.6g} s): particle {} is at ({:.6g}, {:.6g}, {:.6g}) "
+          "m with velocity ({:.6g}, {:.6g}, {:.6g}) m/s; every grain was finite at step {} and {}",
+          done, sim.time(), p.id[bad], p.x[bad], p.y[bad], p.z[bad], p.vx[bad], p.vy[bad],
+          p.vz[bad], last_good_step, saved));
+    }
     for (std::size_t k = 0; k < observers.size(); ++k)
       if (done >= next_due[k]) {
         observers[k]->observe(sim);
@@ -109,6 +133,7 @@ nlohmann::json run_scene(const RunOptions& options) {
       if (done < total) checkpoint(); // the final one follows the writer's last frame
       next_checkpoint = next_multiple(done, checkpoint_every, total);
     }
+    keep_good();
     progress.update(done);
   }
   const double wall =

@@ -74,9 +74,9 @@ std::string checkpoint_path(const std::string& dir) {
   return dir + "/checkpoint.bin";
 }
 
-void write_checkpoint(const std::string& dir, const CheckpointHeader& header, const Simulation& sim,
-                      const SeriesStore& series,
-                      const std::vector<std::unique_ptr<Observer>>& observers) {
+std::string checkpoint_bytes(const CheckpointHeader& header, const Simulation& sim,
+                             const SeriesStore& series,
+                             const std::vector<std::unique_ptr<Observer>>& observers) {
   std::ostringstream body;
   write_header(body, header);
   write_pod(body, static_cast<std::uint64_t>(observers.size()));
@@ -87,14 +87,18 @@ void write_checkpoint(const std::string& dir, const CheckpointHeader& header, co
   for (const auto& o : observers)
     o->write_state(body);
   const std::string payload = body.str();
+  std::ostringstream file;
+  file.write(kMagic, sizeof kMagic);
+  write_pod(file, static_cast<std::uint64_t>(payload.size()));
+  file << payload << digest(payload);
+  return file.str();
+}
+
+void write_checkpoint_bytes(const std::string& dir, const std::string& bytes) {
   const std::string path = checkpoint_path(dir), tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(kMagic, sizeof kMagic);
-    write_pod(out, static_cast<std::uint64_t>(payload.size()));
-    out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
-    const std::string d = digest(payload);
-    out.write(d.data(), static_cast<std::streamsize>(d.size()));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.flush();
     if (!out) throw RunError(fmt::format("{}: cannot write the checkpoint", tmp));
   }

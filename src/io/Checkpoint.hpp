@@ -21,9 +21,18 @@ struct CheckpointHeader {
 
 std::string checkpoint_path(const std::string& dir);
 
-void write_checkpoint(const std::string& dir, const CheckpointHeader& header, const Simulation& sim,
-                      const SeriesStore& series,
-                      const std::vector<std::unique_ptr<Observer>>& observers);
+// The whole checkpoint file's bytes, and writing such bytes atomically: a run
+// keeps the bytes of its last good state to write them if the state breaks.
+std::string checkpoint_bytes(const CheckpointHeader& header, const Simulation& sim,
+                             const SeriesStore& series,
+                             const std::vector<std::unique_ptr<Observer>>& observers);
+void write_checkpoint_bytes(const std::string& dir, const std::string& bytes);
+
+inline void write_checkpoint(const std::string& dir, const CheckpointHeader& header,
+                             const Simulation& sim, const SeriesStore& series,
+                             const std::vector<std::unique_ptr<Observer>>& observers) {
+  write_checkpoint_bytes(dir, checkpoint_bytes(header, sim, series, observers));
+}
 
 // Reads and checks the whole file, returns its header. Throws RunError.
 CheckpointHeader read_checkpoint_header(const std::string& dir);

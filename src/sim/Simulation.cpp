@@ -5,6 +5,7 @@
 #include "integrate/VelocityVerlet.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -152,6 +153,15 @@ std::string Simulation::state_sha256() const {
     h.update(v, sizeof v);
   }
   return h.hex_digest();
+}
+
+std::int64_t Simulation::first_nonfinite() const {
+  const auto& s = m_store;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (!std::isfinite(s.x[i] + s.y[i] + s.z[i] + s.vx[i] + s.vy[i] + s.vz[i] + s.wx[i] + s.wy[i] +
+                       s.wz[i]))
+      return static_cast<std::int64_t>(i);
+  return -1;
 }
 
 std::size_t Simulation::memory_bytes() const {

@@ -62,6 +62,9 @@ public:
   // in stable-id order (independent of the internal sort).
   std::string state_sha256() const;
   std::size_t memory_bytes() const;
+  // Index of the first particle whose position, velocity or angular velocity
+  // is NaN or infinite, or -1.
+  std::int64_t first_nonfinite() const;
   // Everything the next step depends on: particles (with this step's forces),
   // time, counters, the reference positions of the last rebuild, contact
   // history and the boundary operators' state. read_state() rebuilds the

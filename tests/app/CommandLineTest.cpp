@@ -103,3 +103,26 @@ TEST(CommandLine, ResumeWithoutACheckpointIsAOneLineError) {
 }
 
 } // namespace hf
+
+namespace hf {
+
+TEST(CommandLine, NonFiniteStateStopsTheRunNamingStepAndGrainAndSavesTheLastGoodState) {
+  const std::string dir = "/tmp/hf_cli_nan";
+  std::filesystem::remove_all(dir);
+  const auto r = test::heapflow("run " + std::string(HEAPFLOW_SOURCE_DIR) +
+                                "/tests/scenes/hard/coincident_grains.toml --quiet --out " + dir);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // The state is checked between chunks of steps (here every 200).
+  EXPECT_NE(r.err.find("error: non-finite state at step 200 "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("particle 0 is at ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("every grain was finite at step 0 and that state is in " + dir +
+                       "/checkpoint.bin"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/checkpoint.bin"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));
+}
+
+} // namespace hf
