@@ -24,7 +24,8 @@ heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp un
               unit/TimeStepTest.cpp)
 heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp
               physics/ConservationTest.cpp physics/HistoryTest.cpp physics/SettleBoxTest.cpp
-              physics/RollingResistanceTest.cpp physics/HopperTest.cpp)
+              physics/RollingResistanceTest.cpp physics/HopperTest.cpp
+              physics/HardCaseTest.cpp)
 heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp)
 heapflow_test(io_tests 1 io/RunFileTest.cpp io/CheckpointTest.cpp)
 heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)
