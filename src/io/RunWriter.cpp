@@ -37,6 +37,9 @@ h5::Handle file_access() {
   mdc.decr_mode = H5C_decr__off;
   mdc.evictions_enabled = false;
   h5::check(H5Pset_mdc_config(fapl.get(), &mdc), "set the metadata cache");
+  // No file lock: h5dump or h5py may read the file while the run writes it
+  // (they see it as of the last flush).
+  h5::check(H5Pset_file_locking(fapl.get(), false, true), "turn off file locking");
   return fapl;
 }
 } // namespace

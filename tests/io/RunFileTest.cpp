@@ -118,6 +118,10 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
       _exit(127);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    // The writer holds no lock: the file opens while the run is still writing it.
+    const hid_t live = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    EXPECT_GE(live, 0) << "run.h5 does not open while the run writes it";
+    if (live >= 0) H5Fclose(live);
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
