@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <sys/wait.h>
 #include <thread>
@@ -43,18 +42,26 @@ hsize_t frame_count(hid_t file) {
 struct XdmfItem {
   std::string dims, path;
 };
+// Plain string scanning (std::regex trips a false -Wmaybe-uninitialized in
+// GCC 12 under the sanitizers).
 std::vector<XdmfItem> xdmf_items(const std::string& xdmf) {
   std::vector<XdmfItem> out;
-  const std::regex item(R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*>run\.h5:([^<]+)</DataItem>)re");
-  for (auto it = std::sregex_iterator(xdmf.begin(), xdmf.end(), item); it != std::sregex_iterator();
-       ++it)
-    out.push_back({(*it)[1], (*it)[2]});
+  const std::string open = "<DataItem Dimensions=\"", path = ">run.h5:", close = "</DataItem>";
+  for (std::size_t at = xdmf.find(open); at != std::string::npos; at = xdmf.find(open, at + 1)) {
+    const std::size_t dims_begin = at + open.size(), dims_end = xdmf.find('"', dims_begin);
+    const std::size_t path_begin = xdmf.find(path, dims_end) + path.size();
+    const std::size_t path_end = xdmf.find(close, path_begin);
+    out.push_back({xdmf.substr(dims_begin, dims_end - dims_begin),
+                   xdmf.substr(path_begin, path_end - path_begin)});
+  }
   return out;
 }
 std::size_t xdmf_frames(const std::string& xdmf) {
-  const std::regex grid(R"re(<Grid Name="frame_)re");
-  return static_cast<std::size_t>(
-      std::distance(std::sregex_iterator(xdmf.begin(), xdmf.end(), grid), std::sregex_iterator()));
+  std::size_t n = 0;
+  for (std::size_t at = xdmf.find("<Grid Name=\"frame_"); at != std::string::npos;
+       at = xdmf.find("<Grid Name=\"frame_", at + 1))
+    ++n;
+  return n;
 }
 
 // Every DataItem of the XDMF names a dataset of run.h5 with those dimensions.
