@@ -58,7 +58,7 @@ nlohmann::json run_scene(const RunOptions& options) {
     wp.frame_every_steps = spec.frames_every_s > 0 ? steps_of(spec.frames_every_s) : 0;
     wp.flush_every_steps = steps_of(spec.flush_every_s);
     wp.scene_text = spec.text;
-    wp.resolved_json = scene_info(o.scene, o.sets).dump(2);
+    wp.resolved_json = scene_info(spec, built).dump(2);
     auto w = std::make_unique<RunWriter>(wp, series, resume.has_value());
     writer = w.get();
     observers.push_back(std::move(w));
@@ -187,7 +187,10 @@ nlohmann::json run_scene(const RunOptions& options) {
 
 nlohmann::json scene_info(const std::string& scene, const std::vector<std::string>& sets) {
   const SceneSpec spec = load_scene(scene, sets);
-  const BuiltScene built = build(spec);
+  return scene_info(spec, build(spec));
+}
+
+nlohmann::json scene_info(const SceneSpec& spec, const BuiltScene& built) {
   const DerivedQuantities& d = built.derived;
   nlohmann::json j;
   j["scene"] = spec.name;

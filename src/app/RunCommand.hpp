@@ -1,4 +1,6 @@
 #pragma once
+#include "scene/Build.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -23,6 +25,8 @@ nlohmann::json run_scene(const RunOptions& options);
 
 // `heapflow info`: what the scene resolves to, without stepping it.
 nlohmann::json scene_info(const std::string& scene, const std::vector<std::string>& sets);
+// The same for a scene already built (before it steps), without building it again.
+nlohmann::json scene_info(const SceneSpec& spec, const BuiltScene& built);
 std::string format_info(const nlohmann::json& info);
 
 } // namespace hf
