@@ -20,6 +20,13 @@ struct BoundaryChange {
 
 using Counters = std::vector<std::pair<std::string, double>>;
 
+// The value of a named counter, 0 when no operator reports it.
+inline double counter(const Counters& c, const std::string& name) {
+  for (const auto& [k, v] : c)
+    if (k == name) return v;
+  return 0;
+}
+
 class BoundaryOperator {
 public:
   virtual ~BoundaryOperator() = default;

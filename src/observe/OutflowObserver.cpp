@@ -3,14 +3,6 @@
 #include "core/BinaryIO.hpp"
 
 namespace hf {
-namespace {
-double counter(const Counters& c, const std::string& name) {
-  for (const auto& [k, v] : c)
-    if (k == name) return v;
-  return 0;
-}
-} // namespace
-
 void OutflowObserver::observe(const Simulation& sim) {
   const Counters c = sim.boundary_counters();
   const double t = sim.time(), m = counter(c, "m_out_kg");

@@ -40,7 +40,7 @@ void Simulation::rebuild_neighbors() {
 
 void Simulation::rebuild_neighbors(std::vector<std::uint32_t> new_to_old) {
   wrap_periodic(m_store, m_box);
-  const double cell = 2.0 * std::max(m_r_max_hint, max_radius(m_store)) + m_skin;
+  const double cell = cell_size();
   m_grid.bin(m_store, cell, m_box);
   // Spatial sort: particles of one cell become neighbours in memory, so the
   // contact loops read nearby cache lines (counting sort by cell, stable).
@@ -55,15 +55,23 @@ void Simulation::rebuild_neighbors(std::vector<std::uint32_t> new_to_old) {
   }
   PairList old_pairs = std::move(m_pairs);
   WallList old_walls = std::move(m_wall_list);
-  m_pairs = PairList{};
-  m_wall_list = WallList{};
-  build_pair_list(m_store, m_grid, m_skin, m_box, m_pairs);
-  build_wall_list(m_store, m_walls, m_skin, m_wall_list);
+  build_lists();
   m_contact->carry_history(old_pairs, old_walls, m_pairs, m_wall_list, new_to_old);
   m_ref_x = m_store.x;
   m_ref_y = m_store.y;
   m_ref_z = m_store.z;
   ++m_rebuilds;
+}
+
+double Simulation::cell_size() const {
+  return 2.0 * std::max(m_r_max_hint, max_radius(m_store)) + m_skin;
+}
+
+void Simulation::build_lists() {
+  m_pairs = PairList{};
+  m_wall_list = WallList{};
+  build_pair_list(m_store, m_grid, m_skin, m_box, m_pairs);
+  build_wall_list(m_store, m_walls, m_skin, m_wall_list);
 }
 
 void Simulation::compute_forces() {
@@ -220,12 +228,8 @@ void Simulation::read_state(std::istream& in) {
   m_store.x = m_ref_x;
   m_store.y = m_ref_y;
   m_store.z = m_ref_z;
-  const double cell = 2.0 * std::max(m_r_max_hint, max_radius(m_store)) + m_skin;
-  m_grid.bin(m_store, cell, m_box);
-  m_pairs = PairList{};
-  m_wall_list = WallList{};
-  build_pair_list(m_store, m_grid, m_skin, m_box, m_pairs);
-  build_wall_list(m_store, m_walls, m_skin, m_wall_list);
+  m_grid.bin(m_store, cell_size(), m_box);
+  build_lists();
   m_store.x.swap(x);
   m_store.y.swap(y);
   m_store.z.swap(z);

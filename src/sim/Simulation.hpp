@@ -75,6 +75,8 @@ public:
 
 private:
   void compute_forces();
+  double cell_size() const; // grid cell >= the largest cut-off 2 R_max + skin [m]
+  void build_lists();       // pair and wall lists from the current grid and positions
   void apply_boundaries();
   // new_to_old maps the current particles to those the old lists index
   // (none = a particle added since).
