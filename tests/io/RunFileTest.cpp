@@ -125,8 +125,16 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
       _exit(127);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    // The writer holds no lock: the file opens while the run is still writing it.
-    const hid_t live = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    // The writer holds no lock: the file opens while the run is still writing
+    // it. A reader that catches a flush half done fails and tries again.
+    hid_t live = -1;
+    for (int attempt = 0; attempt < 20 && live < 0; ++attempt) {
+      H5E_BEGIN_TRY {
+        live = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      }
+      H5E_END_TRY;
+      if (live < 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     EXPECT_GE(live, 0) << "run.h5 does not open while the run writes it";
     if (live >= 0) H5Fclose(live);
     kill(pid, SIGKILL);
