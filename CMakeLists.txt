@@ -38,8 +38,17 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# Serial HDF5: Debian's VTK links libhdf5_serial, and libvtk9-dev also installs
+# the OpenMPI build; two HDF5 libraries in one process would clash.
+set(HDF5_PREFER_PARALLEL FALSE)
+find_library(FFTW3_LIBRARY fftw3 REQUIRED) # Debian: libfftw3-dev (double precision)
 find_package(HDF5 REQUIRED COMPONENTS C) # Debian: libhdf5-dev (serial)
+if(HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "found a parallel HDF5 (${HDF5_C_INCLUDE_DIRS}); heapflow needs the serial one")
+endif()
 
+# render/ first: it defines heapflow_render_executable(), which src/app uses.
+add_subdirectory(render)
 add_subdirectory(src)
 
 if(HEAPFLOW_TESTS)

@@ -1,3 +1,6 @@
 add_executable(bench_dense_bed bench_dense_bed.cpp)
 target_link_libraries(bench_dense_bed PRIVATE hf_scene)
 target_compile_definitions(bench_dense_bed PRIVATE HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_render bench_render.cpp)
+heapflow_render_executable(bench_render)

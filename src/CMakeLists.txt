@@ -36,14 +36,25 @@ heapflow_module(observe
           observe/HeapObserver.cpp observe/OutflowObserver.cpp
   DEPS hf_sim)
 
+heapflow_module(analysis
+  SOURCES analysis/LinearFit.cpp analysis/GrowthFit.cpp analysis/Steady.cpp
+          analysis/WaveSpeeds.cpp
+  DEPS hf_core
+  PUBLIC_LIBS ${FFTW3_LIBRARY})
+
 heapflow_module(io
-  SOURCES io/H5Handle.cpp io/RunWriter.cpp io/Checkpoint.cpp
+  SOURCES io/H5Handle.cpp io/RunWriter.cpp io/Checkpoint.cpp io/RunReader.cpp io/FrameView.cpp
   DEPS hf_observe)
 target_include_directories(hf_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hf_io PUBLIC ${HDF5_C_LIBRARIES})
 
-add_library(hf_app STATIC app/RunCommand.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
+add_library(hf_app STATIC app/RunCommand.cpp app/RunAnalysis.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
                           app/Summary.cpp app/Progress.cpp)
-target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io hf_analysis CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The commands that draw (render/, VTK) are their own library, so the core
+# and hf_app build and test without VTK.
+add_library(hf_app_render STATIC app/RenderCommand.cpp)
+target_link_libraries(hf_app_render PUBLIC hf_app hf_render)
 add_executable(heapflow app/main.cpp)
-target_link_libraries(heapflow PRIVATE hf_app)
+target_link_libraries(heapflow PRIVATE hf_app_render)
+heapflow_render_executable(heapflow)

@@ -28,6 +28,7 @@ heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.
               physics/HardCaseTest.cpp)
 heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp)
 heapflow_test(io_tests 1 io/RunFileTest.cpp io/CheckpointTest.cpp)
+heapflow_test(analysis_tests 1 analysis/GrowthFitTest.cpp analysis/WaveSpeedsTest.cpp)
 heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)
 
 # run.h5 read back with h5py (python3-h5py from Debian, installed by scripts/setup).
@@ -36,3 +37,11 @@ add_test(NAME RunFile.ReadableWithH5py
                  $<TARGET_FILE:heapflow> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
                  /tmp/hf_h5py_run)
 set_tests_properties(RunFile.ReadableWithH5py PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+
+# Rendering (render/, VTK through OSMesa): its own main for --update-baselines.
+add_executable(render_tests render/RenderTest.cpp)
+target_link_libraries(render_tests PRIVATE hf_app_render GTest::gtest)
+target_compile_definitions(render_tests PRIVATE ${HF_TEST_DEFS})
+heapflow_render_executable(render_tests)
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 120 ENVIRONMENT "OMP_NUM_THREADS=1;DISPLAY=")

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <optional>
 
 namespace hf {
@@ -59,6 +60,10 @@ nlohmann::json run_scene(const RunOptions& options) {
     wp.flush_every_steps = steps_of(spec.flush_every_s);
     wp.scene_text = spec.text;
     wp.resolved_json = scene_info(spec, built).dump(2);
+    if (o.on_frame && o.render_every > 0)
+      wp.on_frame = [&o](const FrameView& f, std::size_t index) {
+        if (index % static_cast<std::size_t>(o.render_every) == 0) o.on_frame(f, index);
+      };
     auto w = std::make_unique<RunWriter>(wp, series, resume.has_value());
     writer = w.get();
     observers.push_back(std::move(w));
@@ -190,6 +195,47 @@ nlohmann::json scene_info(const std::string& scene, const std::vector<std::strin
   return scene_info(spec, build(spec));
 }
 
+namespace {
+nlohmann::json vec_json(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+// What a renderer needs to draw the scene (render/ reads it from run.h5
+// /scene/resolved): the walls, gravity, and a box that holds the scene.
+nlohmann::json scene_geometry(const SceneSpec& spec, const Simulation& sim) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  auto grow = [&](const Vec3& p, double r) {
+    lo = lo.cwiseMin(p - Vec3::Constant(r));
+    hi = hi.cwiseMax(p + Vec3::Constant(r));
+  };
+  const ParticleStore& ps = sim.particles();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    grow(Vec3(ps.x[i], ps.y[i], ps.z[i]), ps.radius[i]);
+  if (spec.channel) {
+    grow(Vec3(0, 0, 0), 0);
+    grow(Vec3(spec.channel->length, spec.channel->width, 0), 0);
+  }
+  if (spec.hopper) {
+    grow(spec.hopper->region_min, 0);
+    grow(spec.hopper->region_max, 0);
+  }
+  for (const auto& f : spec.fills) {
+    grow(f.region_min, 0);
+    grow(f.region_max, 0);
+  }
+  nlohmann::json walls = nlohmann::json::array();
+  for (const auto& w : sim.walls())
+    walls.push_back(
+        {{"name", w.name}, {"point", vec_json(w.point)}, {"normal", vec_json(w.normal)}});
+  nlohmann::json g = {{"gravity_m_per_s2", vec_json(spec.gravity)}, {"walls", walls}};
+  if (std::isfinite(lo.x())) g["extent_m"] = {{"min", vec_json(lo)}, {"max", vec_json(hi)}};
+  if (spec.outlet_x) g["outlet_x_m"] = *spec.outlet_x;
+  if (spec.channel)
+    g["channel"] = {{"length_m", spec.channel->length}, {"width_m", spec.channel->width}};
+  return g;
+}
+} // namespace
+
 nlohmann::json scene_info(const SceneSpec& spec, const BuiltScene& built) {
   const DerivedQuantities& d = built.derived;
   nlohmann::json j;
@@ -199,6 +245,7 @@ nlohmann::json scene_info(const SceneSpec& spec, const BuiltScene& built) {
   j["radius_min_m"] = d.r_min;
   j["radius_max_m"] = d.r_max;
   j["walls"] = built.sim->walls().size();
+  j["geometry"] = scene_geometry(spec, *built.sim);
   j["contact_law"] = built.sim->contact().law_name();
   j["k_n_n_per_m"] = spec.contact.k_n;
   if (spec.contact.restitution) {

@@ -1,7 +1,11 @@
 #pragma once
 #include "scene/Build.hpp"
 
+#include "io/FrameView.hpp"
+
 #include <nlohmann/json.hpp>
+
+#include <functional>
 
 #include <cstdint>
 #include <string>
@@ -17,6 +21,9 @@ struct RunOptions {
   std::int64_t steps = 0;        // 0: the scene's duration (total, counting a resumed part)
   std::string resume;            // continue the run in this directory from its checkpoint
   bool progress = true;
+  // `--render-every N`: called with every N-th frame run.h5 receives.
+  int render_every = 0;
+  std::function<void(const FrameView&, std::size_t)> on_frame;
 };
 
 // Loads, builds and runs a scene; returns summary.json's content (and writes

@@ -1,7 +1,10 @@
 // heapflow: the command line (design.md, "Interfaces others rely on").
+#include "app/RenderCommand.hpp"
+#include "app/RunAnalysis.hpp"
 #include "app/RunCommand.hpp"
 #include "app/SeriesCommand.hpp"
 #include "core/Error.hpp"
+#include "io/RunReader.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -32,6 +35,43 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   bool quiet = false;
   run_cmd->add_flag("--quiet", quiet, "No progress line");
+  run_cmd
+      ->add_option("--render-every", run.render_every,
+                   "Draw every N-th frame written to run.h5 as DIR/frames/frame_NNNNNN.png "
+                   "(side view; needs [output] frames_every_s)")
+      ->check(CLI::PositiveNumber);
+
+  hf::RenderOptions rend;
+  std::string size;
+  auto* render_cmd = app.add_subcommand(
+      "render", "Draw a run directory without a display: snapshots, space-time diagram, plots, "
+                "movie (PNG files in DIR/figures unless --out)");
+  render_cmd->add_option("dir", rend.dir, "Run directory (with run.h5)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  render_cmd->add_option("--frames", rend.frames, "Snapshots of: all, last (default) or frame N");
+  render_cmd->add_option("--out", rend.out, "Figure directory (default DIR/figures)");
+  render_cmd->add_option("--movie", rend.movie,
+                         "Also write a movie of every frame: FILE.mp4 (ffmpeg), or .ogv; "
+                         "without ffmpeg an .mp4 request writes .ogv");
+  render_cmd->add_option("--view", rend.view, "side, perspective or both (default)");
+  render_cmd->add_option("--field", rend.field,
+                         "Colour by: speed (default), vx, vy, vz, radius, id, state");
+  render_cmd->add_option("--color-map", rend.color_map,
+                         "viridis (default), coolwarm, grey, inferno");
+  render_cmd->add_option("--range", rend.range, "Colour range LO:HI (default 0:max of the frame)");
+  render_cmd->add_option("--size", size, "Image size WxH (default 1280x720)");
+  render_cmd->add_option("--fps", rend.fps, "Movie frame rate (default 20)")
+      ->check(CLI::Range(1.0, 240.0));
+  render_cmd->add_flag("--quiet", rend.quiet, "No progress line");
+
+  std::string analyze_dir;
+  auto* analyze_cmd = app.add_subcommand(
+      "analyze", "Fit the growth curve, average the steady state, read the wave speeds; write "
+                 "DIR/analysis.json");
+  analyze_cmd->add_option("dir", analyze_dir, "Run directory (with run.h5)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
 
   std::string info_scene;
   std::vector<std::string> info_sets;
@@ -68,6 +108,11 @@ int main(int argc, char** argv) {
         std::string base = run.scene.substr(run.scene.find_last_of('/') + 1);
         run.out = "runs/" + base.substr(0, base.find('.'));
       }
+      if (run.render_every > 0)
+        run.on_frame =
+            hf::snapshot_writer(run.resume.empty() ? run.out : run.resume,
+                                run.resume.empty() ? hf::scene_info(run.scene, run.sets).dump()
+                                                   : hf::RunReader(run.resume).scene_resolved());
       const auto summary = hf::run_scene(run);
       fmt::print("{}: {} particles, {} steps in {:.3g} s ({:.3g} particle-steps/s, {} threads); "
                  "summary: {}/summary.json\n",
@@ -75,6 +120,26 @@ int main(int argc, char** argv) {
                  summary["steps"].get<std::int64_t>(), summary["wall_seconds"].get<double>(),
                  summary["particle_steps_per_second"].get<double>(), summary["threads"].get<int>(),
                  run.resume.empty() ? run.out : run.resume);
+    } else if (*render_cmd) {
+      if (!size.empty()) {
+        const auto x = size.find('x');
+        try {
+          if (x == std::string::npos) throw std::invalid_argument("x");
+          rend.width = std::stoi(size.substr(0, x));
+          rend.height = std::stoi(size.substr(x + 1));
+        } catch (const std::exception&) {
+          throw hf::InputError("render --size '" + size + "': expected WxH, e.g. 1280x720");
+        }
+      }
+      const auto r = hf::render_run(rend);
+      for (const auto& f : r["files"])
+        fmt::print("{}  {} bytes\n", f["path"].get<std::string>(), f["bytes"].get<std::size_t>());
+      if (r.contains("movie"))
+        fmt::print("movie: {} frames, {}\n", r["movie"]["frames"].get<int>(),
+                   r["movie"]["encoder"].get<std::string>());
+    } else if (*analyze_cmd) {
+      const auto a = hf::analyze_dir(analyze_dir);
+      std::cout << a.json.dump(2) << "\n";
     } else if (*series_cmd) {
       std::cout << hf::series_table(series_dir, series_names, series_every);
     } else if (*info_cmd) {

@@ -1,5 +1,7 @@
 #include "io/RunWriter.hpp"
 
+#include "io/FrameView.hpp"
+
 #include "core/BinaryIO.hpp"
 
 #include <fmt/core.h>
@@ -146,37 +148,22 @@ void RunWriter::finish(const Simulation& sim) {
 }
 
 void RunWriter::write_frame(const Simulation& sim) {
-  const ParticleStore& s = sim.particles();
-  const std::size_t n = s.size();
+  const FrameView f = frame_view(sim);
+  const std::size_t n = f.size();
   h5::Handle frames = h5::open_group(m_file.get(), "frames");
   h5::Handle g = h5::create_group(frames.get(), frame_name(m_frames.size()));
-  h5::write_attribute(g.get(), "time", sim.time());
-  h5::write_attribute(g.get(), "step", static_cast<std::int64_t>(sim.step_count()));
-  std::vector<double> pos(3 * n), vel(3 * n), ang(3 * n), speed(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    pos[3 * i] = s.x[i];
-    pos[3 * i + 1] = s.y[i];
-    pos[3 * i + 2] = s.z[i];
-    vel[3 * i] = s.vx[i];
-    vel[3 * i + 1] = s.vy[i];
-    vel[3 * i + 2] = s.vz[i];
-    ang[3 * i] = s.wx[i];
-    ang[3 * i + 1] = s.wy[i];
-    ang[3 * i + 2] = s.wz[i];
-    speed[i] = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
-  }
-  std::vector<std::uint8_t> state(n);
-  for (std::size_t i = 0; i < n; ++i)
-    state[i] = static_cast<std::uint8_t>(s.state[i]);
-  h5::write_doubles(g.get(), "position", pos, {n, 3});
-  h5::write_doubles(g.get(), "velocity", vel, {n, 3});
-  h5::write_doubles(g.get(), "angular_velocity", ang, {n, 3});
-  h5::write_doubles(g.get(), "speed", speed, {n});
-  h5::write_doubles(g.get(), "radius", s.radius, {n});
-  h5::write_int64(g.get(), "id", s.id);
-  h5::write_uint8(g.get(), "state", state);
+  h5::write_attribute(g.get(), "time", f.time);
+  h5::write_attribute(g.get(), "step", f.step);
+  h5::write_doubles(g.get(), "position", f.position, {n, 3});
+  h5::write_doubles(g.get(), "velocity", f.velocity, {n, 3});
+  h5::write_doubles(g.get(), "angular_velocity", f.angular_velocity, {n, 3});
+  h5::write_doubles(g.get(), "speed", f.speed, {n});
+  h5::write_doubles(g.get(), "radius", f.radius, {n});
+  h5::write_int64(g.get(), "id", f.id);
+  h5::write_uint8(g.get(), "state", f.state);
   m_frames.push_back({sim.time(), n});
   m_last_frame_step = sim.step_count();
+  if (m_p.on_frame) m_p.on_frame(f, m_frames.size() - 1);
 }
 
 void RunWriter::write_series() {

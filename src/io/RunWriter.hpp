@@ -5,10 +5,12 @@
 // rows they have just appended. After every write the file is flushed and the
 // XDMF index is replaced atomically, so a run killed with SIGKILL leaves a
 // file that opens and holds everything up to the last flush.
+#include "io/FrameView.hpp"
 #include "io/H5Handle.hpp"
 #include "observe/Observer.hpp"
 #include "observe/SeriesStore.hpp"
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -21,6 +23,9 @@ struct RunWriterParams {
   std::int64_t flush_every_steps = 1; // series are written at least this often
   std::string scene_text;             // the scene file as read
   std::string resolved_json;          // `heapflow info --json` of the scene
+  // Called after each frame is written, with the frame and its index
+  // (`heapflow run --render-every`).
+  std::function<void(const FrameView&, std::size_t)> on_frame;
 };
 
 class RunWriter final : public Observer {

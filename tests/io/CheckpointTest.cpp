@@ -37,8 +37,11 @@ void expect_resume_is_exact(const std::string& scene, int n) {
   EXPECT_EQ(a["particles"], b["particles"]);
 }
 
+// One directory per test: ctest -j runs these tests side by side.
 std::string fresh_checkpoint() {
-  const std::string dir = "/tmp/hf_ckpt_damaged";
+  const std::string dir =
+      std::string("/tmp/hf_ckpt_damaged_") +
+      ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::remove_all(dir);
   run_ok("run " + test::scene_path("ssh_quick") + " --out " + dir + " --steps 3000");
   return dir;

@@ -1,0 +1,43 @@
+#pragma once
+// Reads a run directory's run.h5 (docs/data-format.md) into plain arrays:
+// the frames, the series, the h(x,t) diagram and the scene. render/ and
+// analysis consumers use this and never the simulation (design.md).
+#include "io/FrameView.hpp"
+#include "io/H5Handle.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hf {
+
+struct Series {
+  std::vector<double> t, value; // [s], unit in the series name
+};
+
+// h(x, t): h[k * x.size() + b] is the flow height in bin b at time t[k] [m].
+struct SpaceTime {
+  std::vector<double> x, t, h;
+};
+
+class RunReader {
+public:
+  // Opens DIR/run.h5 read-only; throws hf::InputError naming the file.
+  explicit RunReader(const std::string& dir);
+  std::size_t frame_count() const { return m_frames.size(); }
+  FrameView frame(std::size_t index) const;
+  std::vector<std::string> series_names() const;
+  bool has_series(const std::string& name) const;
+  Series series(const std::string& name) const;
+  bool has_spacetime() const;
+  SpaceTime spacetime() const;
+  std::string scene_text() const;
+  std::string scene_resolved() const; // JSON text (heapflow info --json)
+
+private:
+  std::string m_path;
+  h5::Handle m_file;
+  std::vector<std::string> m_frames; // group names, in order
+};
+
+} // namespace hf
