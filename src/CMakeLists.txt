@@ -53,8 +53,10 @@ add_library(hf_app STATIC app/RunCommand.cpp app/RunAnalysis.cpp app/SeriesComma
 target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io hf_analysis CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The commands that draw (render/, VTK) are their own library, so the core
 # and hf_app build and test without VTK.
-add_library(hf_app_render STATIC app/RenderCommand.cpp)
-target_link_libraries(hf_app_render PUBLIC hf_app hf_render)
+find_package(MPI REQUIRED COMPONENTS C) # Debian: libopenmpi-dev; only `heapflow sweep` uses it
+add_library(hf_app_render STATIC app/RenderCommand.cpp app/DemoCommand.cpp app/SweepCommand.cpp)
+target_link_libraries(hf_app_render PUBLIC hf_app hf_render MPI::MPI_C)
+target_compile_definitions(hf_app_render PRIVATE HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(heapflow app/main.cpp)
 target_link_libraries(heapflow PRIVATE hf_app_render)
 heapflow_render_executable(heapflow)

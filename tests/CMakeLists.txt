@@ -27,6 +27,10 @@ heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.
               physics/RollingResistanceTest.cpp physics/HopperTest.cpp
               physics/HardCaseTest.cpp)
 heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp)
+# Sweeps render their figures: hf_app_render.
+heapflow_test(sweep_tests 2 app/SweepTest.cpp)
+target_link_libraries(sweep_tests PRIVATE hf_app_render)
+heapflow_render_executable(sweep_tests)
 heapflow_test(io_tests 1 io/RunFileTest.cpp io/CheckpointTest.cpp)
 heapflow_test(analysis_tests 1 analysis/GrowthFitTest.cpp analysis/WaveSpeedsTest.cpp)
 heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)

@@ -1,8 +1,10 @@
 // heapflow: the command line (design.md, "Interfaces others rely on").
+#include "app/DemoCommand.hpp"
 #include "app/RenderCommand.hpp"
 #include "app/RunAnalysis.hpp"
 #include "app/RunCommand.hpp"
 #include "app/SeriesCommand.hpp"
+#include "app/SweepCommand.hpp"
 #include "core/Error.hpp"
 #include "io/RunReader.hpp"
 
@@ -64,6 +66,29 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--fps", rend.fps, "Movie frame rate (default 20)")
       ->check(CLI::Range(1.0, 240.0));
   render_cmd->add_flag("--quiet", rend.quiet, "No progress line");
+
+  hf::DemoOptions demo;
+  bool demo_no_movie = false;
+  auto* demo_cmd = app.add_subcommand(
+      "demo", "Run ssh_quick end to end: simulate, analyse, render; write DIR/report.html");
+  demo_cmd->add_option("--out", demo.out, "Output directory (default out)");
+  demo_cmd->add_option("--scene", demo.scene, "Another scene instead of ssh_quick")
+      ->check(CLI::ExistingFile);
+  demo_cmd->add_option("--threads", demo.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  demo_cmd->add_flag("--no-movie", demo_no_movie, "Skip the movie");
+
+  hf::SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep", "Run a grid of scene-key values (docs/sweeps.md); under mpirun -n N the runs are "
+               "shared by the ranks and rank 0 writes sweep.csv, sweep.json and the figures");
+  sweep_cmd->add_option("file", sweep.file, "Sweep file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--out", sweep.out, "Sweep directory (default: the file's sweep.out)");
+  sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads per rank (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "No per-run lines");
 
   std::string analyze_dir;
   auto* analyze_cmd = app.add_subcommand(
@@ -137,6 +162,19 @@ int main(int argc, char** argv) {
       if (r.contains("movie"))
         fmt::print("movie: {} frames, {}\n", r["movie"]["frames"].get<int>(),
                    r["movie"]["encoder"].get<std::string>());
+    } else if (*demo_cmd) {
+      demo.movie = !demo_no_movie;
+      const auto d = hf::run_demo(demo);
+      for (const auto& f : d["render"]["files"])
+        fmt::print("{}  {} bytes\n", f["path"].get<std::string>(), f["bytes"].get<std::size_t>());
+      const auto& g = d["analysis"].value("growth", nlohmann::json::object());
+      fmt::print("growth fit: tau = {} s, A_inf = {} m^2, R^2 = {}\nreport: {}\n",
+                 g.value("tau_s", nlohmann::json()).dump(),
+                 g.value("a_inf_m2", nlohmann::json()).dump(),
+                 g.value("r2", nlohmann::json()).dump(), d["report"].get<std::string>());
+    } else if (*sweep_cmd) {
+      const auto j = hf::run_sweep(sweep);
+      if (!j.empty()) std::cout << j["fits"].dump(2) << "\n";
     } else if (*analyze_cmd) {
       const auto a = hf::analyze_dir(analyze_dir);
       std::cout << a.json.dump(2) << "\n";

@@ -37,12 +37,15 @@ std::string slurp(const std::string& path) {
 }
 
 CommandResult heapflow(const std::string& args) {
+  return command(std::string(HEAPFLOW_BINARY) + " " + args);
+}
+
+CommandResult command(const std::string& line) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("hf_cmd_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "out").string(), err = (dir / "err").string();
-  const std::string cmd =
-      std::string(HEAPFLOW_BINARY) + " " + args + " > " + out + " 2> " + err + " < /dev/null";
+  const std::string cmd = line + " > " + out + " 2> " + err + " < /dev/null";
   const int status = std::system(cmd.c_str());
   CommandResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out),
                   slurp(err)};

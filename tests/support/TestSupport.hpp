@@ -22,5 +22,7 @@ struct CommandResult {
 };
 // Runs the heapflow binary with arguments (shell-quoted by the caller).
 CommandResult heapflow(const std::string& args);
+// Runs any shell command line the same way.
+CommandResult command(const std::string& line);
 
 } // namespace hf::test
