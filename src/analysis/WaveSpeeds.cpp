@@ -89,22 +89,26 @@ struct Ridge {
 
 // Traces the ridges of one family in its fan-filtered diagram g (sign = +1
 // downstream) and returns the length-weighted mean slope and the ridge count.
-std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g, const SpaceTimeDiagram& d,
-                                           int sign) {
-  double var = 0;
-  for (double v : g)
-    var += v * v;
-  const double threshold = 1.5 * std::sqrt(var / double(g.size())); // strong maxima only
-  // Where a ridge goes next: the lag-1 cross-correlation's peak, searched on
-  // the family's side only, refined to a fraction of a bin by a parabola.
+std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g0, const SpaceTimeDiagram& d,
+                                           int sign, double guide) {
+  const std::vector<double>& g = g0;
+  // Where a ridge goes next: the peak of the cross-correlation between rows
+  // `lag` apart, searched on the family's side only and refined to a
+  // fraction of a bin by a parabola. The lag is chosen (from the speed
+  // `guide` gives) so that the family moves about 3 bins in it: a slow family
+  // hardly moves in one row, and its lag-1 peak would sit at shift 0.
+  const double guide_per_row = std::abs(guide) * d.dt / d.dx; // [bins]
+  const long lag =
+      std::clamp(long(std::ceil(3.0 / std::max(guide_per_row, 1e-3))), 1L, long(d.nt / 4));
   const long max_shift = long(d.nx / 4);
   std::vector<double> corr(std::size_t(max_shift + 1), 0.0);
   for (long s = 0; s <= max_shift; ++s)
-    for (std::size_t k = 0; k + 1 < d.nt; ++k)
+    for (std::size_t k = 0; k + std::size_t(lag) < d.nt; ++k)
       for (std::size_t b = 0; b < d.nx; ++b) {
         const long bb = long(b) + sign * s;
         if (bb < 0 || bb >= long(d.nx)) continue;
-        corr[std::size_t(s)] += g[k * d.nx + b] * g[(k + 1) * d.nx + std::size_t(bb)];
+        corr[std::size_t(s)] +=
+            g[k * d.nx + b] * g[(k + std::size_t(lag)) * d.nx + std::size_t(bb)];
       }
   const long sb = long(std::max_element(corr.begin(), corr.end()) - corr.begin());
   double shift = double(sb);
@@ -114,14 +118,43 @@ std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g, const S
     const double den = l - 2 * c + r;
     if (den < 0) shift += 0.5 * (l - r) / den;
   }
+  shift /= double(lag);                              // [bins per row]
   const double v_guess = sign * shift * d.dx / d.dt; // [m/s]
-  const double reach = 1.0 * d.dx;                   // a ridge moves on by <= 1 bin off prediction
+  // Directional smoothing: the mean over 2m + 1 rows along the family's
+  // displacement per row. The family is constant along its lines and keeps
+  // its maxima; noise that the fan let through, whose speeds spread over the
+  // fan and lean fast, averages out instead of bending the ridges.
+  const long m = 6;
+  const double per_row = sign * shift; // [bins]
+  std::vector<double> smooth(g.size(), 0.0);
+  for (std::size_t k = 0; k < d.nt; ++k)
+    for (std::size_t b = 0; b < d.nx; ++b) {
+      double sum = 0;
+      int n = 0;
+      for (long j = -m; j <= m; ++j) {
+        const long kk = long(k) + j;
+        const double bb = double(b) + per_row * double(j);
+        if (kk < 0 || kk >= long(d.nt) || bb < 0 || bb > double(d.nx - 1)) continue;
+        const auto b0 = std::size_t(bb);
+        const double f = bb - double(b0);
+        const std::size_t b1 = std::min(b0 + 1, d.nx - 1);
+        sum += (1 - f) * g[std::size_t(kk) * d.nx + b0] + f * g[std::size_t(kk) * d.nx + b1];
+        ++n;
+      }
+      smooth[k * d.nx + b] = n ? sum / n : 0.0;
+    }
+  double var = 0;
+  for (double v : smooth)
+    var += v * v;
+  const double threshold = 1.5 * std::sqrt(var / double(smooth.size())); // strong maxima only
+  const double reach = 1.0 * d.dx; // a ridge moves on by <= 1 bin off prediction
   std::vector<Ridge> ridges;
   for (std::size_t k = 0; k < d.nt; ++k) {
     const double t = double(k) * d.dt;
     std::vector<double> peaks; // local maxima, refined by a parabola [m]
     for (std::size_t b = 1; b + 1 < d.nx; ++b) {
-      const double l = g[k * d.nx + b - 1], c = g[k * d.nx + b], r = g[k * d.nx + b + 1];
+      const double l = smooth[k * d.nx + b - 1], c = smooth[k * d.nx + b],
+                   r = smooth[k * d.nx + b + 1];
       if (c > threshold && c >= l && c > r) {
         const double den = l - 2 * c + r;
         peaks.push_back((double(b) + (den < 0 ? 0.5 * (l - r) / den : 0.0)) * d.dx);
@@ -330,7 +363,7 @@ SpeedPair line_fit_speeds(const SpaceTimeDiagram& d, const SpeedPair& guide) {
         const double w = hann(k, d.nt) * hann(b, d.nx);
         g[k * d.nx + b] = w > 0.25 ? g[k * d.nx + b] / w : 0.0;
       }
-    const auto [speed, n] = ridge_speed(g, d, sign);
+    const auto [speed, n] = ridge_speed(g, d, sign, v);
     (sign > 0 ? out.v_down : out.v_up) = speed;
     (sign > 0 ? out.ridges_down : out.ridges_up) = n;
   }

@@ -48,7 +48,7 @@ void expect_within(double measured, double truth, double rel, const char* what) 
 }
 
 // Known limit (issue 5 stays open on it): with noise 0.3 the line fit reads
-// the slow stripes 7 to 18 % fast, so its upstream speed is checked without
+// the slow stripes 2 to 12 % fast, so its upstream speed is checked without
 // noise below; the angular FFT meets 2 % on both families with noise.
 TEST(WaveSpeeds, BothMethodsRecoverBothFamiliesWithin2Percent) {
   // The paper's figure: v_surface = 0.82 m/s, v_up = 0.118 m/s.
