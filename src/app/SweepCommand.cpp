@@ -203,32 +203,42 @@ std::vector<std::vector<std::string>> sweep_runs(const SweepSpec& spec) {
 }
 
 nlohmann::json run_sweep(const SweepOptions& o) {
-  Mpi mpi;
   SweepSpec spec = load_sweep(o.file);
   if (!o.out.empty()) spec.out = o.out;
-  const auto runs = sweep_runs(spec);
-  // Check every run's scene before running any (a bad value fails at once).
-  for (const auto& r : runs) {
-    auto sets = spec.sets;
-    sets.insert(sets.end(), r.begin(), r.end());
-    (void)load_scene(spec.scene, sets);
+  std::vector<SweepRun> runs;
+  for (const auto& r : sweep_runs(spec)) {
+    SweepRun run{spec.scene, spec.sets, r};
+    run.sets.insert(run.sets.end(), r.begin(), r.end());
+    runs.push_back(run);
   }
-  fs::create_directories(spec.out);
+  auto j = run_sweep_runs(spec.out, runs, spec.keys, o);
+  if (!j.empty()) {
+    j["sweep_file"] = spec.file;
+    write_json_atomically(spec.out + "/sweep.json", j);
+  }
+  return j;
+}
+
+nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<SweepRun>& runs,
+                              const std::vector<std::string>& keys, const SweepOptions& o) {
+  Mpi mpi;
+  // Check every run's scene before running any (a bad value fails at once).
+  for (const auto& r : runs)
+    (void)load_scene(r.scene, r.sets);
+  fs::create_directories(out_dir);
   nlohmann::json mine = nlohmann::json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (int(i % std::size_t(mpi.size)) != mpi.rank) continue;
-    const std::string dir = (fs::path(spec.out) / run_name(i, runs[i])).string();
-    auto sets = spec.sets;
-    sets.insert(sets.end(), runs[i].begin(), runs[i].end());
+    const std::string dir = (fs::path(out_dir) / run_name(i, runs[i].swept)).string();
     const bool done = fs::exists(fs::path(dir) / "analysis.json");
     if (!done) {
       if (!o.quiet)
         fmt::print("sweep [rank {}]: run {}/{}: {}\n", mpi.rank, i + 1, runs.size(), dir);
       std::fflush(stdout);
       RunOptions ro;
-      ro.scene = spec.scene;
+      ro.scene = runs[i].scene;
       ro.out = dir;
-      ro.sets = sets;
+      ro.sets = runs[i].sets;
       ro.threads = o.threads;
       ro.progress = false;
       run_scene(ro);
@@ -237,8 +247,9 @@ nlohmann::json run_sweep(const SweepOptions& o) {
       fmt::print("sweep [rank {}]: run {}/{} done before: {}\n", mpi.rank, i + 1, runs.size(), dir);
     }
     std::ifstream in(fs::path(dir) / "analysis.json");
-    auto row = row_of(dir, runs[i], nlohmann::json::parse(in));
+    auto row = row_of(dir, runs[i].swept, nlohmann::json::parse(in));
     row["index"] = i;
+    row["scene"] = runs[i].scene;
     mine.push_back(row);
   }
   const auto gathered = mpi.gather(mine.dump());
@@ -249,9 +260,7 @@ nlohmann::json run_sweep(const SweepOptions& o) {
     for (const auto& r : nlohmann::json::parse(text))
       rows[r["index"].get<std::size_t>()] = r;
   nlohmann::json out;
-  out["sweep_file"] = spec.file;
-  out["scene"] = spec.scene;
-  out["keys"] = spec.keys;
+  out["keys"] = keys;
   out["ranks"] = mpi.size;
   out["runs"] = rows;
   // The paper's relations: tan(phi_inf) = mu_i + mu_w h / W, gamma against h.
@@ -284,10 +293,10 @@ nlohmann::json run_sweep(const SweepOptions& o) {
   } catch (const std::invalid_argument& e) {
     out["fits"]["gamma_vs_h"] = {{"error", e.what()}};
   }
-  write_json_atomically(spec.out + "/sweep.json", out);
+  write_json_atomically(out_dir + "/sweep.json", out);
   {
     std::ostringstream csv;
-    for (const auto& k : spec.keys)
+    for (const auto& k : keys)
       csv << k << ",";
     csv << "tau_s,phi_inf_deg,flow_height_m,gamma_per_s,growth_r2,dir\n";
     auto cell = [](const nlohmann::json& r, const char* k) {
@@ -295,14 +304,14 @@ nlohmann::json run_sweep(const SweepOptions& o) {
                                                : std::string();
     };
     for (const auto& r : rows) {
-      for (const auto& k : spec.keys)
-        csv << r["set"].value(k, std::string()) << ",";
+      for (const auto& k : keys)
+        csv << (r.contains("set") ? r["set"].value(k, std::string()) : std::string()) << ",";
       csv << cell(r, "tau_s") << "," << cell(r, "phi_inf_deg") << "," << cell(r, "flow_height_m")
           << "," << cell(r, "gamma_per_s") << "," << cell(r, "growth_r2") << ","
           << r["dir"].get<std::string>() << "\n";
     }
-    std::ofstream(spec.out + "/sweep.csv.tmp") << csv.str();
-    fs::rename(spec.out + "/sweep.csv.tmp", spec.out + "/sweep.csv");
+    std::ofstream(out_dir + "/sweep.csv.tmp") << csv.str();
+    fs::rename(out_dir + "/sweep.csv.tmp", out_dir + "/sweep.csv");
   }
   std::vector<render::RunPoint> pts;
   for (const auto& r : rows)
@@ -311,8 +320,8 @@ nlohmann::json run_sweep(const SweepOptions& o) {
                      r["gamma_per_s"].get<double>(), r["flow_height_m"].get<double>()});
   if (!pts.empty()) {
     render::Canvas canvas(1024, 640);
-    render::tau_phi_figure(canvas, pts, spec.out + "/tau_phi.png");
-    render::gamma_h_figure(canvas, pts, gamma_line, spec.out + "/gamma_h.png");
+    render::tau_phi_figure(canvas, pts, out_dir + "/tau_phi.png");
+    render::gamma_h_figure(canvas, pts, gamma_line, out_dir + "/gamma_h.png");
   }
   return out;
 }

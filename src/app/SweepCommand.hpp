@@ -36,4 +36,14 @@ struct SweepOptions {
 // the figures. Returns sweep.json's content (on rank 0; other ranks: {}).
 nlohmann::json run_sweep(const SweepOptions& options);
 
+// One run of a sweep: its scene, every override, and the swept ones (which
+// name its directory and fill its row).
+struct SweepRun {
+  std::string scene;
+  std::vector<std::string> sets, swept;
+};
+// The work of run_sweep on an explicit list of runs (heapflow reproduce).
+nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<SweepRun>& runs,
+                              const std::vector<std::string>& keys, const SweepOptions& options);
+
 } // namespace hf

@@ -1,6 +1,7 @@
 // heapflow: the command line (design.md, "Interfaces others rely on").
 #include "app/DemoCommand.hpp"
 #include "app/RenderCommand.hpp"
+#include "app/ReproduceCommand.hpp"
 #include "app/RunAnalysis.hpp"
 #include "app/RunCommand.hpp"
 #include "app/SeriesCommand.hpp"
@@ -90,6 +91,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No per-run lines");
 
+  hf::ReproduceOptions repro;
+  auto* repro_cmd = app.add_subcommand(
+      "reproduce", "Run the paper's Figs. 2-5 as a sweep over Q_in and W and write DIR/report.html "
+                   "with each claim beside the measured result (--quick: ssh_quick variants, "
+                   "about 10 minutes on 2 cores; full: the paper's channels, many hours)");
+  repro_cmd->add_flag("--quick", repro.quick, "Small, soft channels instead of the paper's");
+  repro_cmd->add_option("--out", repro.out, "Output directory (default reproduce)");
+  repro_cmd->add_option("--threads", repro.threads, "OpenMP threads per rank")
+      ->check(CLI::Range(1, 1024));
+
   std::string analyze_dir;
   auto* analyze_cmd = app.add_subcommand(
       "analyze", "Fit the growth curve, average the steady state, read the wave speeds; write "
@@ -175,6 +186,14 @@ int main(int argc, char** argv) {
     } else if (*sweep_cmd) {
       const auto j = hf::run_sweep(sweep);
       if (!j.empty()) std::cout << j["fits"].dump(2) << "\n";
+    } else if (*repro_cmd) {
+      const auto j = hf::run_reproduce(repro);
+      if (!j.empty()) {
+        for (const auto& c : j["claims"])
+          fmt::print("{}: {} ({})\n", c["claim"].get<std::string>(),
+                     c["verdict"].get<std::string>(), c["measured"].get<std::string>());
+        fmt::print("report: {}/report.html\n", repro.out);
+      }
     } else if (*analyze_cmd) {
       const auto a = hf::analyze_dir(analyze_dir);
       std::cout << a.json.dump(2) << "\n";
