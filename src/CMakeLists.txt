@@ -55,7 +55,7 @@ target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io hf_analysis CLI11:
 # and hf_app build and test without VTK.
 find_package(MPI REQUIRED COMPONENTS C) # Debian: libopenmpi-dev; only `heapflow sweep` uses it
 add_library(hf_app_render STATIC app/RenderCommand.cpp app/DemoCommand.cpp app/SweepCommand.cpp
-                                 app/ReproduceCommand.cpp)
+                                 app/ReproduceCommand.cpp app/StudyCommand.cpp)
 target_link_libraries(hf_app_render PUBLIC hf_app hf_render MPI::MPI_C)
 target_compile_definitions(hf_app_render PRIVATE HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(heapflow app/main.cpp)

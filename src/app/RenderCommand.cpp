@@ -126,6 +126,13 @@ nlohmann::json render_run(const RenderOptions& o) {
   nlohmann::json report, files = nlohmann::json::array();
   std::vector<double> frame_seconds;
 
+  if (run.frame_count() == 0 && !o.movie.empty())
+    throw InputError("render " + o.dir +
+                     " --movie: run.h5 has no frames (give the scene "
+                     "[output] frames_every_s)");
+  if (run.frame_count() == 0 && !o.quiet)
+    fmt::print(stderr, "render: {} has no frames: no snapshots (scene [output] frames_every_s)\n",
+               o.dir);
   const auto picks = frame_indices(o.frames, run.frame_count(), o.dir);
   std::vector<std::string> views;
   if (o.view != "perspective") views.push_back("side");

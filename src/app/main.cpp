@@ -5,6 +5,7 @@
 #include "app/RunAnalysis.hpp"
 #include "app/RunCommand.hpp"
 #include "app/SeriesCommand.hpp"
+#include "app/StudyCommand.hpp"
 #include "app/SweepCommand.hpp"
 #include "core/Error.hpp"
 #include "io/RunReader.hpp"
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
 
   hf::SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand(
-      "sweep", "Run a grid of scene-key values (docs/sweeps.md); under mpirun -n N the runs are "
+      "sweep", "Run a grid of scene-key values (docs/analysis.md); under mpirun -n N the runs are "
                "shared by the ranks and rank 0 writes sweep.csv, sweep.json and the figures");
   sweep_cmd->add_option("file", sweep.file, "Sweep file (TOML)")
       ->required()
@@ -99,6 +100,18 @@ int main(int argc, char** argv) {
   repro_cmd->add_flag("--quick", repro.quick, "Small, soft channels instead of the paper's");
   repro_cmd->add_option("--out", repro.out, "Output directory (default reproduce)");
   repro_cmd->add_option("--threads", repro.threads, "OpenMP threads per rank")
+      ->check(CLI::Range(1, 1024));
+
+  hf::StudyOptions study;
+  auto* study_cmd = app.add_subcommand("study", "Studies that run many scenes");
+  study_cmd->require_subcommand(1);
+  auto* accuracy_cmd = study_cmd->add_subcommand(
+      "accuracy", "What accuracy costs in time: t_c/dt, k_n softening and skin on the binary "
+                  "collision, settle box and ssh_quick; writes docs/accuracy.md and its plot");
+  accuracy_cmd->add_flag("--quick", study.quick, "Fewer settings and shorter runs (about 15 min)");
+  accuracy_cmd->add_option("--out", study.out, "Run directory (default study_accuracy)");
+  accuracy_cmd->add_option("--doc", study.doc, "The page to write (default docs/accuracy.md)");
+  accuracy_cmd->add_option("--threads", study.threads, "OpenMP threads")
       ->check(CLI::Range(1, 1024));
 
   std::string analyze_dir;
@@ -194,6 +207,11 @@ int main(int argc, char** argv) {
                      c["verdict"].get<std::string>(), c["measured"].get<std::string>());
         fmt::print("report: {}/report.html\n", repro.out);
       }
+    } else if (*accuracy_cmd) {
+      study.command_line = "heapflow study accuracy";
+      if (study.quick) study.command_line += " --quick";
+      hf::run_accuracy_study(study);
+      fmt::print("wrote {} and its plot\n", study.doc);
     } else if (*analyze_cmd) {
       const auto a = hf::analyze_dir(analyze_dir);
       std::cout << a.json.dump(2) << "\n";

@@ -1,5 +1,7 @@
 #include "observe/HeapObserver.hpp"
 
+#include "core/BinaryIO.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -25,7 +27,7 @@ HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
     if (s.state[i] != ParticleState::free || s.x[i] < 0 || s.x[i] >= m_p.length) continue;
     const int b = std::min(nb - 1, static_cast<int>(s.x[i] / m_p.bin_width));
     const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
-    if (speed < v_static) {
+    if (speed < v_static && streak_ok(s.id[i])) {
       m.static_grains += 1;
       const double r = s.radius[i];
       v_static_total += 4.0 / 3.0 * std::numbers::pi * r * r * r;
@@ -117,7 +119,53 @@ HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
   return m;
 }
 
+bool HeapObserver::streak_ok(std::int64_t id) const {
+  if (m_p.static_samples <= 1) return true;
+  const auto it = m_streak.find(id);
+  return it != m_streak.end() && it->second >= m_p.static_samples;
+}
+
+void HeapObserver::update_streaks(const Simulation& sim) {
+  const ParticleStore& s = sim.particles();
+  const double v_static = m_p.static_speed * std::sqrt(m_p.g * m_p.diameter); // [m/s]
+  std::unordered_map<std::int64_t, int> next; // grains that left are dropped
+  next.reserve(m_streak.size() + 16);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.state[i] != ParticleState::free) continue;
+    const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    if (speed >= v_static) continue;
+    const auto it = m_streak.find(s.id[i]);
+    next[s.id[i]] = std::min(m_p.static_samples, (it == m_streak.end() ? 0 : it->second) + 1);
+  }
+  m_streak.swap(next);
+}
+
+void HeapObserver::write_state(std::ostream& out) const {
+  // Sorted by id: the checkpoint's bytes must not depend on the hash order.
+  std::vector<std::pair<std::int64_t, int>> rows(m_streak.begin(), m_streak.end());
+  std::sort(rows.begin(), rows.end());
+  write_pod(out, static_cast<std::uint64_t>(rows.size()));
+  for (const auto& [id, n] : rows) {
+    write_pod(out, id);
+    write_pod(out, n);
+  }
+}
+
+void HeapObserver::read_state(std::istream& in) {
+  std::uint64_t n = 0;
+  read_pod(in, n);
+  m_streak.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::int64_t id = 0;
+    int c = 0;
+    read_pod(in, id);
+    read_pod(in, c);
+    m_streak[id] = c;
+  }
+}
+
 void HeapObserver::observe(const Simulation& sim) {
+  if (m_p.static_samples > 1) update_streaks(sim);
   m_last = measure(sim);
   const double t = sim.time();
   m_store.append("static_grains", t, m_last.static_grains);

@@ -4,7 +4,10 @@
 //
 // - A grain is static when its speed is below static_speed sqrt(g d). With
 //   the paper's linear_nohistory law the heap creeps, so the count depends on
-//   this threshold (docs/scene-format.md).
+//   this threshold (docs/scene-format.md). With static_samples = K > 1 a
+//   grain must also have been slow at the K - 1 observations before: a grain
+//   of the flowing layer that is slow for an instant does not count, which
+//   takes most of the flicker out of the count.
 // - A_t (counted): static grain volume / (packing fraction x W), as the paper
 //   counts it [m^2]; A_t (profile): the static heap's thickness above the base
 //   integrated along x, as a cross-check.
@@ -20,6 +23,8 @@
 #include "observe/Observer.hpp"
 #include "observe/SeriesStore.hpp"
 
+#include <unordered_map>
+
 namespace hf {
 
 struct HeapParams {
@@ -30,6 +35,7 @@ struct HeapParams {
   double diameter = 0;          // reference grain diameter d [m]
   double z_base = 0;            // top of the base (height of the bare heap) [m]
   double static_speed = 0.1;    // threshold in units of sqrt(g d) [-]
+  int static_samples = 1;       // observations in a row below it [-]
   double packing_fraction = 0.6;
   double bin_width = 0;                // x bins [m]
   double slice = 0;                    // z slices for velocity profiles [m]
@@ -45,7 +51,9 @@ public:
   void observe(const Simulation& sim) override;
   void results(const Simulation& sim, Results& out) const override;
   std::string name() const override { return "heap"; }
-  bool resumable() const override { return true; } // its series live in the SeriesStore
+  bool resumable() const override { return true; } // series in the SeriesStore, streaks here
+  void write_state(std::ostream& out) const override;
+  void read_state(std::istream& in) override;
 
   struct Measure {
     double static_grains = 0, area_count = 0, area_profile = 0;
@@ -57,6 +65,10 @@ public:
   Measure measure(const Simulation& sim) const;
 
 private:
+  // Consecutive slow observations per grain id, capped at static_samples.
+  void update_streaks(const Simulation& sim);
+  bool streak_ok(std::int64_t id) const;
+  std::unordered_map<std::int64_t, int> m_streak;
   HeapParams m_p;
   SeriesStore& m_store;
   Measure m_last;

@@ -69,3 +69,26 @@ TEST(HardCase, ImpactOnAFrozenGrainAtTenTimesTheTypicalSpeed) {
 }
 
 } // namespace hf
+
+namespace hf {
+TEST(HardCase, RadiusRatio3WithTheTimeStepOfTheSmallestPair) {
+  const std::string scene = kHard + "radius_ratio_3";
+  const auto info = scene_info(scene + ".toml", {});
+  const double rho = 2500, k = 1e4;
+  const double m_s = 4.0 / 3.0 * std::numbers::pi * std::pow(0.002, 3) * rho;
+  const double m_b = 27 * m_s;
+  // dt from the small-small pair: m* = m_s / 2.
+  EXPECT_NEAR(info["stiffest_contact"]["m_eff_kg"].get<double>(), m_s / 2, 1e-12 * m_s);
+  const double zeta = damping_ratio_from_restitution(0.4);
+  auto t_c = [&](double m) {
+    return std::numbers::pi / (std::sqrt(k / m) * std::sqrt(1 - zeta * zeta));
+  };
+  EXPECT_NEAR(info["dt_s"].get<double>(), t_c(m_s / 2) / 50, 1e-9 * t_c(m_s / 2));
+  // The small-big collision: restitution and contact time against the analytic values.
+  const auto r = test::run(scene);
+  const double m_sb = m_s * m_b / (m_s + m_b);
+  EXPECT_NEAR(r["observables"]["restitution"].get<double>(), 0.4, 0.004);
+  EXPECT_NEAR(r["observables"]["contact_duration_s"].get<double>(), t_c(m_sb), 0.01 * t_c(m_sb));
+  EXPECT_EQ(r["observables"].value("nonfinite", 0.0), 0.0);
+}
+} // namespace hf

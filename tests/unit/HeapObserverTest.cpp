@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 namespace hf {
 namespace {
@@ -70,9 +71,11 @@ int build_state(ParticleStore& s) {
   return static_grains;
 }
 
-std::unique_ptr<Simulation> make(int& static_grains) {
+// first_vx: the first (static) grain's v_x [m/s].
+std::unique_ptr<Simulation> make(int& static_grains, double first_vx = 0) {
   SimulationSetup setup;
   static_grains = build_state(setup.particles);
+  setup.particles.vx[0] = first_vx;
   setup.dt = 1e-6;
   setup.skin = 1e-4;
   ContactParameters cp;
@@ -118,4 +121,41 @@ TEST(HeapObserver, AThresholdAboveTheFlowSpeedCountsEverythingStatic) {
   EXPECT_GT(m.static_grains, n_static);
 }
 
+} // namespace hf
+
+namespace hf {
+// static_samples = 3: a grain counts once it has been slow at 3 observations
+// in a row; one fast observation resets it.
+TEST(HeapObserver, StaticSamplesNeedConsecutiveSlowObservations) {
+  int n_static = 0;
+  auto sim = make(n_static);
+  auto moved = make(n_static, 1.0); // the same state with grain 0 moving at 1 m/s
+  SeriesStore store;
+  HeapParams p = params();
+  p.static_samples = 3;
+  HeapObserver heap(p, store);
+  auto count = [&] { return store.series().at("static_grains").value.back(); };
+  heap.observe(*sim);
+  EXPECT_EQ(count(), 0);
+  heap.observe(*sim);
+  EXPECT_EQ(count(), 0);
+  heap.observe(*sim);
+  EXPECT_EQ(count(), n_static);
+  // Grain 0 moves for one observation: it drops out and needs 3 more.
+  heap.observe(*moved);
+  EXPECT_EQ(count(), n_static - 1);
+  heap.observe(*sim);
+  heap.observe(*sim);
+  EXPECT_EQ(count(), n_static - 1);
+  heap.observe(*sim);
+  EXPECT_EQ(count(), n_static);
+  // The streaks survive a checkpoint.
+  std::stringstream state;
+  heap.write_state(state);
+  SeriesStore store2;
+  HeapObserver again(p, store2);
+  again.read_state(state);
+  again.observe(*sim);
+  EXPECT_EQ(store2.series().at("static_grains").value.back(), n_static);
+}
 } // namespace hf

@@ -1,0 +1,254 @@
+#include "app/StudyCommand.hpp"
+
+#include "app/DemoCommand.hpp"
+#include "app/RunAnalysis.hpp"
+#include "app/RunCommand.hpp"
+#include "app/Summary.hpp"
+#include "render/Chart.hpp"
+
+#include <fmt/core.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+namespace hf {
+namespace {
+namespace fs = std::filesystem;
+
+struct Setting {
+  std::string label;             // e.g. "t_c/dt = 20"
+  std::vector<std::string> sets; // overrides
+  bool reference = false;        // the finest run of its case
+};
+
+struct Observable {
+  std::string name, unit;
+  // Reads the value from a run directory's summary.json and analysis.json.
+  std::function<double(const nlohmann::json& summary, const nlohmann::json& analysis)> read;
+  double analytic = NAN; // NaN: compare with the case's reference run
+};
+
+struct Case {
+  std::string name, scene;
+  std::vector<std::string> base; // overrides for every setting
+  std::vector<Setting> settings;
+  std::vector<Observable> observables;
+  bool analyze = false;
+};
+
+double obs(const nlohmann::json& s, const char* k) {
+  const auto& o = s.at("observables");
+  return o.contains(k) && o[k].is_number() ? o[k].get<double>() : NAN;
+}
+double group(const nlohmann::json& a, const char* g, const char* k) {
+  return a.contains(g) && a[g].contains(k) && a[g][k].is_number() ? a[g][k].get<double>() : NAN;
+}
+
+std::vector<Setting> dt_settings(const std::vector<int>& ratios, int reference) {
+  std::vector<Setting> out;
+  for (int r : ratios) {
+    Setting s{fmt::format("t_c/dt = {}", r),
+              {fmt::format("time.steps_per_collision={}", r)},
+              r == reference};
+    if (r < 10) s.sets.push_back("time.allow_coarse_dt=true");
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<Case> cases(bool quick) {
+  std::vector<Case> c;
+  // 1. Binary collision against the analytic e and t_c (e = 0.4), and an
+  //    elastic one (e = 1) whose lost energy 1 - e^2 is the integrator's.
+  {
+    Case b{"binary_collision", find_scene("binary_collision"), {}, {}, {}, false};
+    b.settings = dt_settings({10, 20, 50, 100, 200}, 0);
+    b.observables = {
+        {"restitution e", "", [](auto& s, auto&) { return obs(s, "restitution"); }, 0.4},
+        {"contact time t_c", "s", [](auto& s, auto&) { return obs(s, "contact_duration_s"); },
+         2.6475e-5}};
+    c.push_back(b);
+    Case e = b;
+    e.name = "elastic_collision";
+    e.base = {"contact.restitution=1.0"};
+    e.observables = {{"energy kept e^2", "",
+                      [](auto& s, auto&) {
+                        const double r = obs(s, "restitution");
+                        return r * r;
+                      },
+                      1.0}};
+    c.push_back(e);
+  }
+  // 2. The settle box: bed height and kinetic energy left, against the
+  //    finest run. Softening keeps e and the time-step ratio.
+  {
+    Case sb{"settle_box", find_scene("settle_box"), {}, {}, {}, false};
+    sb.base = {quick ? "time.duration=0.4" : "time.duration=1.0"};
+    sb.settings = dt_settings(quick ? std::vector<int>{10, 20, 50, 100}
+                                    : std::vector<int>{10, 20, 50, 100, 200},
+                              quick ? 100 : 200);
+    for (int f : {4, 16, 64})
+      sb.settings.push_back(
+          {fmt::format("k_n / {}", f), {fmt::format("contact.k_n={}", 1e4 / f)}, false});
+    for (double skin : {0.5, 2.0})
+      sb.settings.push_back({fmt::format("skin x {}", skin),
+                             {fmt::format("neighbor.skin={}", 0.00015 * skin)},
+                             false});
+    sb.observables = {
+        {"bed top", "m", [](auto& s, auto&) { return obs(s, "packing_top_m"); }, NAN},
+        {"largest speed", "m/s", [](auto& s, auto&) { return obs(s, "max_speed_m_per_s"); }, NAN}};
+    c.push_back(sb);
+  }
+  // 3. ssh_quick: the heap's observables against the finest run.
+  {
+    Case q{"ssh_quick", find_scene("ssh_quick"), {}, {}, {}, true};
+    q.base = {quick ? "time.duration=2.5" : "time.duration=4.0"};
+    q.settings =
+        dt_settings(quick ? std::vector<int>{20, 50, 100} : std::vector<int>{10, 20, 50, 100, 200},
+                    quick ? 100 : 200);
+    for (int f : quick ? std::vector<int>{4, 16} : std::vector<int>{4, 16, 64})
+      q.settings.push_back(
+          {fmt::format("k_n / {}", f), {fmt::format("contact.k_n={}", 4e3 / f)}, false});
+    for (double skin : {0.5, 2.0})
+      q.settings.push_back({fmt::format("skin x {}", skin),
+                            {fmt::format("neighbor.skin={}", 0.0012 * skin)},
+                            false});
+    q.observables = {
+        {"phi_inf", "deg", [](auto&, auto& a) { return group(a, "steady", "phi_inf_deg"); }, NAN},
+        {"tau", "s", [](auto&, auto& a) { return group(a, "growth", "tau_s"); }, NAN},
+        {"m_out", "kg", [](auto& s, auto&) { return obs(s, "m_out_kg"); }, NAN}};
+    c.push_back(q);
+  }
+  return c;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+}
+
+} // namespace
+
+nlohmann::json run_accuracy_study(const StudyOptions& o) {
+  const auto all = cases(o.quick);
+  nlohmann::json result = nlohmann::json::array();
+  std::string md = fmt::format("<!-- generated by `{}`: do not edit by hand -->\n", o.command_line);
+  md += "# What accuracy costs in time\n\n";
+  md += fmt::format("Generated by `{}` ({} mode, {} threads).\n", o.command_line,
+                    o.quick ? "quick" : "full", o.threads > 0 ? std::to_string(o.threads) : "all");
+  md += "Each case is run at every setting; the error is relative, against the analytic value "
+        "where there is one and against the finest run of the case (marked *) otherwise. "
+        "Speed-up is the reference run's wall time over the setting's. heapflow offers no "
+        "cheaper numerical mode than double precision, so none is listed.\n";
+  std::vector<render::Curve> curves;
+  const std::array<std::array<unsigned char, 3>, 6> colors{{{31, 119, 180},
+                                                            {214, 39, 40},
+                                                            {44, 160, 44},
+                                                            {148, 103, 189},
+                                                            {255, 127, 14},
+                                                            {23, 190, 207}}};
+  std::size_t color = 0;
+  for (const Case& c : all) {
+    struct Done {
+      const Setting* s;
+      double wall;
+      std::vector<double> values;
+    };
+    std::vector<Done> done;
+    for (const Setting& s : c.settings) {
+      std::string tag = s.label;
+      for (char& ch : tag)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      const std::string dir = (fs::path(o.out) / c.name / tag).string();
+      if (!fs::exists(fs::path(dir) / "summary.json")) {
+        fmt::print("study accuracy: {} at {}\n", c.name, s.label);
+        std::fflush(stdout);
+        RunOptions ro;
+        ro.scene = c.scene;
+        ro.out = dir;
+        ro.sets = c.base;
+        ro.sets.insert(ro.sets.end(), s.sets.begin(), s.sets.end());
+        ro.threads = o.threads;
+        ro.progress = false;
+        run_scene(ro);
+        if (c.analyze) analyze_dir(dir);
+      }
+      const auto summary = read_json(fs::path(dir) / "summary.json");
+      const auto analysis = read_json(fs::path(dir) / "analysis.json");
+      Done d{&s, summary.value("wall_seconds", NAN), {}};
+      for (const auto& ob : c.observables)
+        d.values.push_back(ob.read(summary, analysis));
+      done.push_back(d);
+    }
+    const Done* ref = nullptr;
+    for (const auto& d : done)
+      if (d.s->reference) ref = &d;
+    md += fmt::format("\n## {}\n\n| setting | wall s | speed-up |", c.name);
+    for (const auto& ob : c.observables)
+      md += fmt::format(" {} | error |", ob.name + (ob.unit.empty() ? "" : " [" + ob.unit + "]"));
+    md += "\n|---|---|---|";
+    for (std::size_t k = 0; k < c.observables.size(); ++k)
+      md += "---|---|";
+    md += "\n";
+    std::vector<render::Curve> case_curves(c.observables.size());
+    for (std::size_t k = 0; k < c.observables.size(); ++k)
+      case_curves[k] = {
+          {},   {},  c.name + ": " + c.observables[k].name, colors[color++ % colors.size()],
+          true, 2.0f};
+    for (const auto& d : done) {
+      const double speedup = ref ? ref->wall / d.wall : NAN;
+      md += fmt::format("| {}{} | {:.3g} | {} |", d.s->label, d.s->reference ? " *" : "", d.wall,
+                        std::isfinite(speedup) ? fmt::format("{:.2f}", speedup) : "-");
+      nlohmann::json row{{"case", c.name}, {"setting", d.s->label}, {"wall_s", d.wall}};
+      for (std::size_t k = 0; k < c.observables.size(); ++k) {
+        const auto& ob = c.observables[k];
+        const double truth = std::isfinite(ob.analytic) ? ob.analytic : ref ? ref->values[k] : NAN;
+        const double err = std::abs(d.values[k] - truth) / std::abs(truth);
+        const bool is_ref = d.s->reference && !std::isfinite(ob.analytic);
+        md += fmt::format(" {:.6g} | {} |", d.values[k],
+                          is_ref               ? "-"
+                          : std::isfinite(err) ? fmt::format("{:.2e}", err)
+                                               : "n/a");
+        row[ob.name] = {
+            {"value", std::isfinite(d.values[k]) ? nlohmann::json(d.values[k]) : nlohmann::json()},
+            {"error", std::isfinite(err) && !is_ref ? nlohmann::json(err) : nlohmann::json()}};
+        if (!is_ref && std::isfinite(err) && err > 0 && std::isfinite(d.wall)) {
+          case_curves[k].x.push_back(std::log10(d.wall));
+          case_curves[k].y.push_back(err);
+        }
+      }
+      md += "\n";
+      result.push_back(row);
+    }
+    for (auto& cc : case_curves)
+      if (!cc.x.empty()) curves.push_back(cc);
+  }
+  // The Pareto plot: relative error (log) against log10 of the wall time.
+  const fs::path doc(o.doc);
+  const std::string png = (doc.parent_path() / "accuracy_pareto.png").string();
+  {
+    render::Canvas canvas(1100, 700);
+    render::ChartSpec chart{"Error against wall time, every case and setting",
+                            "log10(wall time [s])",
+                            "relative error",
+                            curves,
+                            true,
+                            true,
+                            {},
+                            {}};
+    render::draw_chart(canvas, chart);
+    canvas.write_png(png);
+  }
+  md += fmt::format("\n![error against wall time]({})\n",
+                    doc.parent_path().empty() ? png : fs::path(png).filename().string());
+  fs::create_directories(doc.parent_path().empty() ? fs::path(".") : doc.parent_path());
+  std::ofstream(o.doc) << md;
+  write_json_atomically(o.out + "/accuracy.json", result);
+  return result;
+}
+
+} // namespace hf
