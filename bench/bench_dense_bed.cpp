@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <string>
 
 using namespace hf;
@@ -29,9 +30,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // A fresh simulation of `store` (at rest) with the scene's law and box walls
-// stretched to `length_x`.
+// stretched to `length_x`; `tangential` replaces the scene's tangential law,
+// and side_walls = false keeps the floor only (the effect-selection table).
 std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantities& d,
-                                     const ParticleStore& store, double length_x) {
+                                     const ParticleStore& store, double length_x,
+                                     std::optional<TangentialKind> tangential = std::nullopt,
+                                     bool side_walls = true) {
   SimulationSetup setup;
   // Positions, velocities, radii and masses carry over (contact history does not).
   for (std::size_t i = 0; i < store.size(); ++i) {
@@ -43,7 +47,8 @@ std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantit
     p.density = spec.materials[0].density;
     setup.particles.add(p);
   }
-  setup.walls = spec.walls;
+  for (const auto& w : spec.walls)
+    if (side_walls || w.name == "floor") setup.walls.push_back(w);
   for (auto& w : setup.walls)
     if (w.name == "x_high") w.point.x() = length_x;
   setup.gravity = spec.gravity;
@@ -56,7 +61,9 @@ std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantit
   cp.mu = spec.contact.mu;
   cp.k_t = spec.contact.k_t_ratio * spec.contact.k_n;
   cp.tangential_damping_ratio = spec.contact.tangential_damping_ratio;
-  setup.contact = make_contact_pass(spec.contact.choice, cp, false, true);
+  ContactChoice choice = spec.contact.choice;
+  if (tangential) choice.tangential = *tangential;
+  setup.contact = make_contact_pass(choice, cp, false, !setup.walls.empty());
   return std::make_unique<Simulation>(std::move(setup));
 }
 
@@ -157,6 +164,25 @@ int main(int argc, char** argv) {
     auto run = with_law(spec, bench.derived, sim->particles(), 0.04);
     const double wall = time_steps(*run, steps, threads);
     fmt::print("{:>8} {:>10} {:>10.2f} {:>22.3e}\n", threads, steps, wall, n * steps / wall);
+  }
+
+  // Effect selection: the same packing with only the effects named. Over
+  // the short timed run the bed without side walls hardly moves.
+  fmt::print("\neffect selection (2 threads, {} steps): time per particle-step\n", steps);
+  fmt::print("{:>44} {:>16}\n", "effects", "ns/particle-step");
+  struct Effects {
+    const char* name;
+    TangentialKind tangential;
+    bool side_walls;
+  };
+  for (const Effects e :
+       {Effects{"(a) normal force only (+ floor)", TangentialKind::none, false},
+        Effects{"(b) + linear_nohistory", TangentialKind::linear_nohistory, false},
+        Effects{"(c) + linear_history instead", TangentialKind::linear_history, false},
+        Effects{"(d) (c) + four side walls", TangentialKind::linear_history, true}}) {
+    auto run = with_law(spec, bench.derived, sim->particles(), 0.04, e.tangential, e.side_walls);
+    const double wall = time_steps(*run, steps, 2);
+    fmt::print("{:>44} {:>16.1f}\n", e.name, wall / (static_cast<double>(n) * steps) * 1e9);
   }
 
   fmt::print("\nscaling (2 threads): time per particle-step\n");

@@ -25,10 +25,10 @@ struct Case {
 std::vector<Case> cases(bool quick) {
   if (quick) {
     const std::string q = find_scene("ssh_quick");
-    return {{q, 0.04, 150.0, "[0.152, 0.04, 0.32]"},
-            {q, 0.04, 225.0, "[0.152, 0.04, 0.32]"},
-            {q, 0.06, 225.0, "[0.152, 0.06, 0.32]"},
-            {q, 0.06, 300.0, "[0.152, 0.06, 0.32]"}};
+    return {{q, 0.04, 100.0, "[0.152, 0.04, 0.32]"},
+            {q, 0.04, 150.0, "[0.152, 0.04, 0.32]"},
+            {q, 0.06, 150.0, "[0.152, 0.06, 0.32]"},
+            {q, 0.06, 200.0, "[0.152, 0.06, 0.32]"}};
   }
   // The paper's Fig. 2b channels (L = 200 R, W = 10 R and 20 R at their Q_in)
   // and each at a lower rate, for Figs. 3 and 4.

@@ -98,9 +98,10 @@ std::vector<Case> cases(bool quick) {
       sb.settings.push_back({fmt::format("skin x {}", skin),
                              {fmt::format("neighbor.skin={}", 0.00015 * skin)},
                              false});
+    // The bed's height only: its residual largest speed (1e-5 to 1e-3 m/s)
+    // measures how far it has come to rest, not an error of the method.
     sb.observables = {
-        {"bed top", "m", [](auto& s, auto&) { return obs(s, "packing_top_m"); }, NAN},
-        {"largest speed", "m/s", [](auto& s, auto&) { return obs(s, "max_speed_m_per_s"); }, NAN}};
+        {"bed top", "m", [](auto& s, auto&) { return obs(s, "packing_top_m"); }, NAN}};
     c.push_back(sb);
   }
   // 3. ssh_quick: the heap's observables against the finest run.
@@ -240,6 +241,16 @@ nlohmann::json run_accuracy_study(const StudyOptions& o) {
                             true,
                             {},
                             {}};
+    // A log axis needs its range given (VTK autoscales it in log space wrongly).
+    double lo = 1e300, hi = 0;
+    for (const auto& c : curves)
+      for (double e : c.y) {
+        lo = std::min(lo, e);
+        hi = std::max(hi, e);
+      }
+    if (hi > 0)
+      chart.y_range = std::array<double, 2>{std::pow(10.0, std::floor(std::log10(lo))),
+                                            std::pow(10.0, std::ceil(std::log10(hi)))};
     render::draw_chart(canvas, chart);
     canvas.write_png(png);
   }

@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
   auto* repro_cmd = app.add_subcommand(
       "reproduce", "Run the paper's Figs. 2-5 as a sweep over Q_in and W and write DIR/report.html "
                    "with each claim beside the measured result (--quick: ssh_quick variants, "
-                   "about 10 minutes on 2 cores; full: the paper's channels, many hours)");
+                   "about 20 minutes on 2 cores; full: the paper's channels, many hours)");
   repro_cmd->add_flag("--quick", repro.quick, "Small, soft channels instead of the paper's");
   repro_cmd->add_option("--out", repro.out, "Output directory (default reproduce)");
   repro_cmd->add_option("--threads", repro.threads, "OpenMP threads per rank")

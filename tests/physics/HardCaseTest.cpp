@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace hf {
@@ -90,5 +91,50 @@ TEST(HardCase, RadiusRatio3WithTheTimeStepOfTheSmallestPair) {
   EXPECT_NEAR(r["observables"]["restitution"].get<double>(), 0.4, 0.004);
   EXPECT_NEAR(r["observables"]["contact_duration_s"].get<double>(), t_c(m_sb), 0.01 * t_c(m_sb));
   EXPECT_EQ(r["observables"].value("nonfinite", 0.0), 0.0);
+}
+} // namespace hf
+
+namespace hf {
+namespace {
+// Kinetic (translation + rotation) plus gravitational energy of the free grains [J].
+double mechanical_energy(const Simulation& sim) {
+  const ParticleStore& s = sim.particles();
+  double e = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.state[i] != ParticleState::free) continue;
+    const double inertia = 0.4 * s.mass[i] * s.radius[i] * s.radius[i]; // solid sphere
+    e += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]) +
+         0.5 * inertia * (s.wx[i] * s.wx[i] + s.wy[i] * s.wy[i] + s.wz[i] * s.wz[i]) +
+         s.mass[i] * 9.81 * s.z[i];
+  }
+  return e;
+}
+} // namespace
+
+TEST(HardCase, WedgedGrainUnderAPileGainsNoEnergy) {
+  for (const char* law : {"linear_history", "linear_nohistory"}) {
+    auto built =
+        test::build_scene(kHard + "wedged_grain", {std::string("contact.tangential=") + law});
+    Simulation& sim = *built.sim;
+    const double e0 = mechanical_energy(sim);
+    // The grains start at rest, so e0 is the most they can ever have; the
+    // elastic energy in contacts (not counted) only lowers the sum further.
+    double worst_gain = -1e300;
+    const std::int64_t chunk = 50, steps = built.derived.steps;
+    for (std::int64_t k = 0; k < steps; k += chunk) {
+      sim.step(chunk);
+      worst_gain = std::max(worst_gain, mechanical_energy(sim) - e0);
+    }
+    const ParticleStore& s = sim.particles();
+    const std::int64_t w = s.index_of(0);
+    const double v = std::sqrt(s.vx[w] * s.vx[w] + s.vy[w] * s.vy[w] + s.vz[w] * s.vz[w]);
+    std::printf("%s: E0 = %.6g J, largest gain %.3g J, wedged grain at %.3g m/s, y - r = %.3g m\n",
+                law, e0, worst_gain, v, s.y[w] - s.radius[w]);
+    // While the pile falls freely, velocity Verlet keeps the sum exact up to
+    // rounding: allow 1e-9 of it, far above rounding and far below any gain.
+    EXPECT_LE(worst_gain, 1e-9 * e0) << law;
+    EXPECT_LT(v, 1e-2) << law;                                  // it stays wedged, not rattling
+    EXPECT_GT(s.y[w] - s.radius[w], -0.1 * s.radius[w]) << law; // not through the wall
+  }
 }
 } // namespace hf

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -45,32 +47,63 @@ TEST(Hopper, MassRateGivesTheSameGrainRate) {
   EXPECT_NEAR(s["observables"]["inserted"].get<double>() / expected, 1.0, 0.02);
 }
 
-TEST(Hopper, NoInsertedGrainOverlapsAnotherByMoreThan1PercentOfItsRadius) {
-  auto built = test::build_scene(kChannel, {"hopper.rate_per_mm=80"});
+struct InsertionCheck {
+  std::int64_t checked = 0; // new grains checked
+  double worst_new = 0;     // largest overlap / radius of a new grain at insertion
+  double worst_any = 0;     // largest overlap / smaller radius of any pair, any round
+  bool finite = true;
+};
+
+// Steps `rounds` hopper actions at `rate` and checks every grain just inserted
+// against every other grain, and every pair at the end of each round.
+InsertionCheck check_insertions(const std::string& rate, int rounds) {
+  auto built = test::build_scene(kChannel, {"hopper.rate_per_mm=" + rate});
   Simulation& sim = *built.sim;
-  std::int64_t checked = 0;
-  double worst = 0; // overlap / radius of the new grain
+  InsertionCheck c;
   std::int64_t first_new = 0;
-  for (int round = 0; round < 200; ++round) {
+  for (int round = 0; round < rounds; ++round) {
     sim.step(sim.boundary_every()); // ends with the hopper's insertion
     const ParticleStore& s = sim.particles();
     std::int64_t max_id = first_new;
     for (std::size_t i = 0; i < s.size(); ++i) {
       max_id = std::max(max_id, s.id[i] + 1);
-      if (s.id[i] < first_new) continue;
-      ++checked;
+      c.finite = c.finite && std::isfinite(s.x[i] + s.y[i] + s.z[i]);
+      const bool fresh = s.id[i] >= first_new;
+      c.checked += fresh;
       for (std::size_t j = 0; j < s.size(); ++j) {
         if (j == i) continue;
         const double d = std::sqrt((s.x[i] - s.x[j]) * (s.x[i] - s.x[j]) +
                                    (s.y[i] - s.y[j]) * (s.y[i] - s.y[j]) +
                                    (s.z[i] - s.z[j]) * (s.z[i] - s.z[j]));
-        worst = std::max(worst, (s.radius[i] + s.radius[j] - d) / s.radius[i]);
+        const double overlap = s.radius[i] + s.radius[j] - d;
+        if (fresh) c.worst_new = std::max(c.worst_new, overlap / s.radius[i]);
+        c.worst_any = std::max(c.worst_any, overlap / std::min(s.radius[i], s.radius[j]));
       }
     }
     first_new = max_id;
   }
-  EXPECT_GT(checked, 300);
-  EXPECT_LT(worst, 0.01);
+  return c;
+}
+
+TEST(Hopper, NoInsertedGrainOverlapsAnotherByMoreThan1PercentOfItsRadius) {
+  const auto c = check_insertions("80", 200);
+  EXPECT_GT(c.checked, 300);
+  EXPECT_LT(c.worst_new, 0.01);
+}
+
+// Hard case (issue 7): a box kept nearly full (2000 /s/mm, far more than fits)
+// never gets a grain inserted into another, and overlaps stay bounded. The
+// bound: a grain falling the box height (40 mm, v = 0.9 m/s) onto a wall-like
+// contact, delta_max < v sqrt(m / k_n) = 0.9 * sqrt(8.4e-5 / 1e3) = 0.26 mm,
+// 13 % of R = 2 mm.
+TEST(Hopper, NearlyFullBoxNeverInsertsIntoAGrainAndOverlapsStayBounded) {
+  const auto c = check_insertions("2000", 150);
+  std::printf("nearly full hopper: %lld new grains, worst new overlap %.4f R, worst pair %.4f R\n",
+              static_cast<long long>(c.checked), c.worst_new, c.worst_any);
+  EXPECT_GT(c.checked, 300);
+  EXPECT_LT(c.worst_new, 0.01);
+  EXPECT_LT(c.worst_any, 0.13);
+  EXPECT_TRUE(c.finite);
 }
 
 TEST(Hopper, InsertedEqualsPresentPlusRemovedExactly) {
