@@ -1,5 +1,6 @@
 #include "app/RunCommand.hpp"
 
+#include "app/EnergyGuard.hpp"
 #include "app/ObserverFactory.hpp"
 #include "app/Progress.hpp"
 #include "app/Summary.hpp"
@@ -107,6 +108,11 @@ nlohmann::json run_scene(const RunOptions& options) {
   };
   keep_good();
 
+  // The divergence guard, for scenes that only dissipate (EnergyGuard.hpp).
+  std::optional<EnergyGuard> guard;
+  if ((spec.time_step.allow_coarse_dt || spec.energy_guard) && sim.boundaries().empty())
+    guard.emplace(spec.contact.k_n, 1e-3);
+
   Progress progress(total, sim.dt(), o.progress, start_step);
   const auto start = std::chrono::steady_clock::now();
   constexpr std::int64_t progress_chunk = 500;
@@ -129,6 +135,16 @@ nlohmann::json run_scene(const RunOptions& options) {
           done, sim.time(), p.id[bad], p.x[bad], p.y[bad], p.z[bad], p.vx[bad], p.vy[bad],
           p.vz[bad], last_good_step, saved));
     }
+    if (guard)
+      if (const auto rise = guard->check(sim)) {
+        std::string saved = "no --out, so nothing was saved";
+        if (!last_good.empty()) {
+          write_checkpoint_bytes(o.out, last_good);
+          saved =
+              fmt::format("the state of step {} is in {}", last_good_step, checkpoint_path(o.out));
+        }
+        throw RunError(*rise + "; " + saved);
+      }
     for (std::size_t k = 0; k < observers.size(); ++k)
       if (done >= next_due[k]) {
         observers[k]->observe(sim);

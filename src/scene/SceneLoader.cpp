@@ -28,6 +28,7 @@ void read_time(TomlReader& t, SceneSpec& s) {
   s.time_step.steps_per_collision =
       t.number_or("steps_per_collision", 50.0, {1, 1e9, false, false});
   s.time_step.allow_coarse_dt = t.boolean_or("allow_coarse_dt", false);
+  s.energy_guard = t.boolean_or("energy_guard", false);
   s.boundary_every = static_cast<int>(t.integer_or("boundary_every", 100, 1, 1'000'000));
   t.finish();
 }

@@ -117,6 +117,7 @@ struct SceneSpec {
   double duration = 0;    // [s]; 0 when steps is given
   std::int64_t steps = 0; // 0 when duration is given
   TimeStepPolicy time_step;
+  bool energy_guard = false; // time.energy_guard: stop if a dissipative scene gains energy
   Vec3 gravity{0, 0, 0}; // [m/s^2]
   std::vector<MaterialSpec> materials;
   ContactSpec contact;

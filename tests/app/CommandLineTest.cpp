@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -125,4 +126,27 @@ TEST(CommandLine, NonFiniteStateStopsTheRunNamingStepAndGrainAndSavesTheLastGood
   EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));
 }
 
+} // namespace hf
+
+namespace hf {
+// The divergence guard: the elastic gas (e = 1, no gravity) at dt = t_c/8
+// with allow_coarse_dt gains 0.1-0.3 % of its kinetic energy over the run
+// (measured); at t_c/50 it drifts by < 0.01 %. The guard (1e-3 of the
+// largest kinetic energy) stops the first and lets the second finish.
+TEST(CommandLine, EnergyGuardStopsACoarseStepRunThatGainsEnergy) {
+  const std::string dir = "/tmp/hf_cli_guard";
+  std::filesystem::remove_all(dir);
+  const auto r = test::heapflow("run " + test::scene_path("elastic_gas") + " --out " + dir +
+                                " --quiet --set time.steps_per_collision=8"
+                                " --set time.allow_coarse_dt=true");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("energy guard: the total energy rose by"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("steps_per_collision"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/checkpoint.bin"));
+
+  const auto fine = test::heapflow("run " + test::scene_path("elastic_gas") + " --out " + dir +
+                                   "_fine --quiet --set time.energy_guard=true");
+  EXPECT_EQ(fine.exit_code, 0) << fine.err;
+}
 } // namespace hf
