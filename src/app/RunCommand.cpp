@@ -107,6 +107,12 @@ nlohmann::json run_scene(const RunOptions& options) {
     last_good_step = h.step;
   };
   keep_good();
+  // When a run must stop: writes the last good state and says where it is.
+  auto save_last_good = [&](const std::string& what) -> std::string {
+    if (last_good.empty()) return "no --out, so nothing was saved";
+    write_checkpoint_bytes(o.out, last_good);
+    return fmt::format("{} is in {}", what, checkpoint_path(o.out));
+  };
 
   // The divergence guard, for scenes that only dissipate (EnergyGuard.hpp).
   std::optional<EnergyGuard> guard;
@@ -124,11 +130,7 @@ nlohmann::json run_scene(const RunOptions& options) {
     done = until;
     if (const std::int64_t bad = sim.first_nonfinite(); bad >= 0) {
       const ParticleStore& p = sim.particles();
-      std::string saved = "no --out, so nothing was saved";
-      if (!last_good.empty()) {
-        write_checkpoint_bytes(o.out, last_good);
-        saved = fmt::format("that state is in {}", checkpoint_path(o.out));
-      }
+      const std::string saved = save_last_good("that state");
       throw RunError(fmt::format(
           "non-finite state at step {} (t = {:.6g} s): particle {} is at ({:.6g}, {:.6g}, {:.6g}) "
           "m with velocity ({:.6g}, {:.6g}, {:.6g}) m/s; every grain was finite at step {} and {}",
@@ -137,13 +139,8 @@ nlohmann::json run_scene(const RunOptions& options) {
     }
     if (guard)
       if (const auto rise = guard->check(sim)) {
-        std::string saved = "no --out, so nothing was saved";
-        if (!last_good.empty()) {
-          write_checkpoint_bytes(o.out, last_good);
-          saved =
-              fmt::format("the state of step {} is in {}", last_good_step, checkpoint_path(o.out));
-        }
-        throw RunError(*rise + "; " + saved);
+        throw RunError(*rise + "; " +
+                       save_last_good(fmt::format("the state of step {}", last_good_step)));
       }
     for (std::size_t k = 0; k < observers.size(); ++k)
       if (done >= next_due[k]) {
