@@ -25,7 +25,6 @@ SceneGeometry parse_scene_geometry(const std::string& resolved_json) {
       g.hi = vec(geo.at("extent_m").at("max"));
       g.has_extent = true;
     }
-    g.outlet_x = geo.value("outlet_x_m", -1.0);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("run.h5 /scene/resolved: ") + e.what());
   }

@@ -17,7 +17,6 @@ struct SceneGeometry {
   std::vector<WallPlane> walls;
   std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0}; // extent [m]
   bool has_extent = false;
-  double outlet_x = -1; // [m]; < 0 when there is none
 };
 
 // Parses the JSON of /scene/resolved; throws std::runtime_error if malformed.

@@ -89,9 +89,8 @@ struct Ridge {
 
 // Traces the ridges of one family in its fan-filtered diagram g (sign = +1
 // downstream) and returns the length-weighted mean slope and the ridge count.
-std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g0, const SpaceTimeDiagram& d,
+std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g, const SpaceTimeDiagram& d,
                                            int sign, double guide) {
-  const std::vector<double>& g = g0;
   // Where a ridge goes next: the peak of the cross-correlation between rows
   // `lag` apart, searched on the family's side only and refined to a
   // fraction of a bin by a parabola. The lag is chosen (from the speed

@@ -69,20 +69,11 @@ void write_report(const std::string& dir, const nlohmann::json& render_report) {
       "steady window from t = " + num(at(a, "steady", "from_s"), "{:.2f}") + " s");
   row("h (flow height)", num(at(a, "steady", "flow_height_m"), "{:.1f}", 1e3) + " mm", "");
   row("Q_out (steady)", num(at(a, "steady", "q_out_kg_per_s"), "{:.2f}") + " kg/s", "");
-  row("v_surface", num(at(a, "waves", "v_surface_m_per_s"), "{:.3f}") + " m/s",
-      "angular FFT; line fit: " +
-          num(a.contains("waves") && a["waves"].contains("line_fit")
-                  ? a["waves"]["line_fit"].value("v_surface_m_per_s", nlohmann::json())
-                  : nlohmann::json(),
-              "{:.3f}") +
-          " m/s");
-  row("v_up", num(at(a, "waves", "v_up_m_per_s"), "{:.3f}") + " m/s",
-      "angular FFT; line fit: " +
-          num(a.contains("waves") && a["waves"].contains("line_fit")
-                  ? a["waves"]["line_fit"].value("v_up_m_per_s", nlohmann::json())
-                  : nlohmann::json(),
-              "{:.3f}") +
-          " m/s");
+  const auto& waves = a.contains("waves") ? a["waves"] : nlohmann::json();
+  for (const char* key : {"v_surface_m_per_s", "v_up_m_per_s"})
+    row(std::string(key).substr(0, std::string(key).find("_m_per_s")),
+        num(at(a, "waves", key), "{:.3f}") + " m/s",
+        "angular FFT; line fit: " + num(at(waves, "line_fit", key), "{:.3f}") + " m/s");
   std::string images;
   for (const auto& f : render_report.value("files", nlohmann::json::array())) {
     const fs::path p = f["path"].get<std::string>();
@@ -141,6 +132,7 @@ nlohmann::json run_demo(const DemoOptions& o) {
   RenderOptions r;
   r.dir = o.out;
   r.out = o.out + "/figures";
+  r.analysis = &a;
   if (o.movie) r.movie = o.out + "/figures/movie.mp4";
   const auto rendered = render_run(r);
   write_report(o.out, rendered);

@@ -158,7 +158,7 @@ nlohmann::json render_run(const RenderOptions& o) {
   if (progress && picks.size() > 1) fmt::print(stderr, "\n");
 
   if (o.plots) {
-    const RunAnalysis a = analyze_run(run);
+    const RunAnalysis a = o.analysis ? *o.analysis : analyze_run(run);
     if (run.has_series("heap_area_m2")) {
       render::growth_figure(canvas, run.series("heap_area_m2"), a.growth, out + "/growth.png");
       add_file(files, out + "/growth.png");

@@ -11,6 +11,8 @@
 
 namespace hf {
 
+struct RunAnalysis;
+
 struct RenderOptions {
   std::string dir;             // run directory
   std::string frames = "last"; // all | last | a frame index
@@ -24,6 +26,9 @@ struct RenderOptions {
   double fps = 20;
   bool plots = true;
   bool quiet = false;
+  // The run's analysis when the caller has it (heapflow demo), so it is not
+  // computed a second time; null: analyse here.
+  const RunAnalysis* analysis = nullptr;
 };
 
 // Writes the files and returns {files: [{path, bytes}], frame_seconds: ...}.
