@@ -39,16 +39,27 @@ double hann(std::size_t i, std::size_t n) {
   return 0.5 - 0.5 * std::cos(2 * std::numbers::pi * (double(i) + 0.5) / double(n));
 }
 
-Spectrum spectrum(const SpaceTimeDiagram& d) {
+// Tukey window: flat, with Hann tapers over the first and last eighth. The
+// line fit uses it to keep most of the diagram (the Hann window leaves about
+// a quarter of it above 1/4) while still softening the hard edges.
+double tukey(std::size_t i, std::size_t n) {
+  const double x = (double(i) + 0.5) / double(n), a = 0.125;
+  const double e = std::min(x, 1.0 - x);
+  return e >= a ? 1.0 : 0.5 - 0.5 * std::cos(std::numbers::pi * e / a);
+}
+
+using Window = double (*)(std::size_t, std::size_t);
+
+Spectrum spectrum(const SpaceTimeDiagram& d, Window window = hann) {
   Spectrum s;
   s.nt2 = padded(d.nt);
   s.nx2 = padded(d.nx);
   s.nk = s.nx2 / 2 + 1;
   std::vector<double> in(s.nt2 * s.nx2, 0.0);
   for (std::size_t k = 0; k < d.nt; ++k) {
-    const double wt = hann(k, d.nt);
+    const double wt = window(k, d.nt);
     for (std::size_t b = 0; b < d.nx; ++b) {
-      const double wx = hann(b, d.nx);
+      const double wx = window(b, d.nx);
       in[k * s.nx2 + b] = d.d[k * d.nx + b] * wt * wx;
     }
   }
@@ -82,125 +93,143 @@ double cell_speed(const Spectrum& s, const SpaceTimeDiagram& d, std::size_t i, s
   return -f_t / f_x;
 }
 
-struct Ridge {
-  std::vector<double> t, x; // [s], [m]
-  bool open = true;
-};
-
-// Traces the ridges of one family in its fan-filtered diagram g (sign = +1
-// downstream) and returns the length-weighted mean slope and the ridge count.
-std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g, const SpaceTimeDiagram& d,
-                                           int sign, double guide) {
-  // Where a ridge goes next: the peak of the cross-correlation between rows
-  // `lag` apart, searched on the family's side only and refined to a
-  // fraction of a bin by a parabola. The lag is chosen (from the speed
-  // `guide` gives) so that the family moves about 3 bins in it: a slow family
-  // hardly moves in one row, and its lag-1 peak would sit at shift 0.
-  const double guide_per_row = std::abs(guide) * d.dt / d.dx; // [bins]
-  const long lag =
-      std::clamp(long(std::ceil(3.0 / std::max(guide_per_row, 1e-3))), 1L, long(d.nt / 4));
-  const long max_shift = long(d.nx / 4);
-  std::vector<double> corr(std::size_t(max_shift + 1), 0.0);
-  for (long s = 0; s <= max_shift; ++s)
-    for (std::size_t k = 0; k + std::size_t(lag) < d.nt; ++k)
-      for (std::size_t b = 0; b < d.nx; ++b) {
-        const long bb = long(b) + sign * s;
-        if (bb < 0 || bb >= long(d.nx)) continue;
-        corr[std::size_t(s)] +=
-            g[k * d.nx + b] * g[(k + std::size_t(lag)) * d.nx + std::size_t(bb)];
-      }
-  const long sb = long(std::max_element(corr.begin(), corr.end()) - corr.begin());
-  double shift = double(sb);
-  if (sb > 0 && sb < max_shift) {
-    const double l = corr[std::size_t(sb - 1)], c = corr[std::size_t(sb)],
-                 r = corr[std::size_t(sb + 1)];
-    const double den = l - 2 * c + r;
-    if (den < 0) shift += 0.5 * (l - r) / den;
-  }
-  shift /= double(lag);                              // [bins per row]
-  const double v_guess = sign * shift * d.dx / d.dt; // [m/s]
-  // Directional smoothing: the mean over 2m + 1 rows along the family's
-  // displacement per row. The family is constant along its lines and keeps
-  // its maxima; noise that the fan let through, whose speeds spread over the
-  // fan and lean fast, averages out instead of bending the ridges.
-  const long m = 6;
-  const double per_row = sign * shift; // [bins]
-  std::vector<double> smooth(g.size(), 0.0);
-  for (std::size_t k = 0; k < d.nt; ++k)
-    for (std::size_t b = 0; b < d.nx; ++b) {
-      double sum = 0;
-      int n = 0;
-      for (long j = -m; j <= m; ++j) {
-        const long kk = long(k) + j;
-        const double bb = double(b) + per_row * double(j);
-        if (kk < 0 || kk >= long(d.nt) || bb < 0 || bb > double(d.nx - 1)) continue;
-        const auto b0 = std::size_t(bb);
-        const double f = bb - double(b0);
-        const std::size_t b1 = std::min(b0 + 1, d.nx - 1);
-        sum += (1 - f) * g[std::size_t(kk) * d.nx + b0] + f * g[std::size_t(kk) * d.nx + b1];
-        ++n;
-      }
-      smooth[k * d.nx + b] = n ? sum / n : 0.0;
-    }
-  double var = 0;
-  for (double v : smooth)
-    var += v * v;
-  const double threshold = 1.5 * std::sqrt(var / double(smooth.size())); // strong maxima only
-  const double reach = 1.0 * d.dx; // a ridge moves on by <= 1 bin off prediction
-  std::vector<Ridge> ridges;
+// Mean of g along the line x = u + v (t - t_mid) over the rows where the line
+// lies inside the diagram and g is defined (valid), linearly interpolated in x;
+// `n` receives the number of rows used.
+double line_mean(const std::vector<double>& g, const std::vector<char>& valid,
+                 const SpaceTimeDiagram& d, double u, double v, std::size_t& n) {
+  const double t_mid = 0.5 * double(d.nt - 1) * d.dt;
+  double sum = 0;
+  n = 0;
   for (std::size_t k = 0; k < d.nt; ++k) {
-    const double t = double(k) * d.dt;
-    std::vector<double> peaks; // local maxima, refined by a parabola [m]
-    for (std::size_t b = 1; b + 1 < d.nx; ++b) {
-      const double l = smooth[k * d.nx + b - 1], c = smooth[k * d.nx + b],
-                   r = smooth[k * d.nx + b + 1];
-      if (c > threshold && c >= l && c > r) {
-        const double den = l - 2 * c + r;
-        peaks.push_back((double(b) + (den < 0 ? 0.5 * (l - r) / den : 0.0)) * d.dx);
-      }
-    }
-    std::vector<bool> used(peaks.size(), false);
-    for (Ridge& rg : ridges) {
-      if (!rg.open) continue;
-      // Predict from the ridge's own line once it has 4 points.
-      double predicted = rg.x.back() + v_guess * (t - rg.t.back());
-      if (rg.t.size() >= 4) {
-        const LinearFit f = fit_line(rg.t, rg.x);
-        predicted = f.intercept + f.slope * t;
-      }
-      long pick = -1;
-      double dist = reach;
-      for (std::size_t p = 0; p < peaks.size(); ++p)
-        if (!used[p] && std::abs(peaks[p] - predicted) < dist) {
-          dist = std::abs(peaks[p] - predicted);
-          pick = long(p);
-        }
-      if (pick < 0) {
-        rg.open = false;
-        continue;
-      }
-      used[std::size_t(pick)] = true;
-      rg.t.push_back(t);
-      rg.x.push_back(peaks[std::size_t(pick)]);
-    }
-    for (std::size_t p = 0; p < peaks.size(); ++p)
-      if (!used[p]) ridges.push_back({{t}, {peaks[p]}, true});
+    const double xb = (u + v * (double(k) * d.dt - t_mid)) / d.dx; // [bins]
+    if (xb < 0 || xb > double(d.nx - 1)) continue;
+    const auto b0 = std::min(std::size_t(xb), d.nx - 2);
+    const double f = xb - double(b0);
+    const std::size_t c = k * d.nx + b0;
+    if (!valid[c] || !valid[c + 1]) continue;
+    sum += (1 - f) * g[c] + f * g[c + 1];
+    ++n;
   }
+  return n ? sum / double(n) : 0.0;
+}
+
+// Fits a line to every ridge of one family in its fan-filtered diagram g by
+// the Hough transform: a family is constant along its lines, so the line
+// through a ridge is the one along which the mean of g is largest. The
+// ridges are the maxima of that mean over the offset u at the guide's speed;
+// each is refined over (u, v) on grids that shrink by 4 three times. Returns
+// the mean of the ridges' slopes weighted by their length^3 (the variance of
+// a fitted slope goes as 1 / length^3) and the number of ridges.
+std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g,
+                                           const std::vector<char>& valid,
+                                           const SpaceTimeDiagram& d, int sign, double guide) {
+  const double v0 = sign * guide;                // [m/s]
+  const double span_t = double(d.nt - 1) * d.dt; // [s]
+  const double span_x = double(d.nx - 1) * d.dx; // [m]
+  const double du = 0.25 * d.dx;
+  const double u_lo = -0.5 * std::abs(v0) * span_t, u_hi = span_x + 0.5 * std::abs(v0) * span_t;
+  std::vector<double> u_grid, s_grid;
+  std::vector<std::size_t> n_grid;
+  for (double u = u_lo; u <= u_hi; u += du) {
+    std::size_t n = 0;
+    s_grid.push_back(line_mean(g, valid, d, u, v0, n));
+    u_grid.push_back(u);
+    n_grid.push_back(n);
+  }
+  // Lines shorter than half the longest are left out: their mean is noisy.
+  const std::size_t min_rows =
+      std::max<std::size_t>(8, *std::max_element(n_grid.begin(), n_grid.end()) / 2);
+  for (std::size_t q = 0; q < s_grid.size(); ++q)
+    if (n_grid[q] < min_rows) s_grid[q] = -std::numeric_limits<double>::infinity();
+  const double s_max = *std::max_element(s_grid.begin(), s_grid.end());
   double sum = 0, weight = 0;
-  std::size_t used_ridges = 0;
-  for (const Ridge& rg : ridges) {
-    if (rg.t.size() < 20) continue; // shorter ones are mostly noise
-    const LinearFit f = fit_line(rg.t, rg.x);
-    if (f.slope * sign <= 0) continue;
-    // Inverse-variance weights: the slope of a least-squares line through L
-    // evenly spaced points has a variance ~ 1 / L^3.
-    const double w = std::pow(double(rg.t.size()), 3);
-    sum += f.slope * w;
+  std::size_t ridges = 0;
+  for (std::size_t q = 1; q + 1 < s_grid.size(); ++q) {
+    // strong maxima only: noise lines average out to well below a ridge
+    if (!(s_grid[q] > 0.5 * s_max && s_grid[q] >= s_grid[q - 1] && s_grid[q] > s_grid[q + 1]))
+      continue;
+    double u = u_grid[q], v = v0, best = s_grid[q];
+    double half_u = 2 * d.dx, half_v = 0.25 * std::abs(v0);
+    std::size_t rows = 0;
+    for (int round = 0; round < 4; ++round) {
+      const double u_c = u, v_c = v;
+      for (int a = -8; a <= 8; ++a)
+        for (int b = -8; b <= 8; ++b) {
+          const double uu = u_c + half_u * a / 8.0, vv = v_c + half_v * b / 8.0;
+          if (vv * sign <= 0) continue;
+          std::size_t n = 0;
+          const double s = line_mean(g, valid, d, uu, vv, n);
+          if (n >= min_rows && s > best) {
+            best = s;
+            u = uu;
+            v = vv;
+          }
+        }
+      half_u /= 4;
+      half_v /= 4;
+    }
+    // Least-squares line through the ridge's crest in each row: the largest
+    // g within the ridge's half width at half maximum of the Hough line,
+    // refined by a parabola; twice, the band re-centred on the new line.
+    std::size_t lo = q, hi = q;
+    while (lo > 0 && s_grid[lo - 1] > 0.5 * s_grid[q])
+      --lo;
+    while (hi + 1 < s_grid.size() && s_grid[hi + 1] > 0.5 * s_grid[q])
+      ++hi;
+    const double band = std::max(2 * d.dx, 0.5 * double(hi - lo) * du); // [m]
+    const double t_mid = 0.5 * span_t;
+    for (int pass = 0; pass < 2; ++pass) {
+      // g averaged over 13 rows along the line's direction: the family is
+      // constant along it and keeps its crest, row noise averages out.
+      const auto along = [&](std::size_t k, long b) {
+        double sum_g = 0;
+        int n_g = 0;
+        for (long j = -30; j <= 30; ++j) {
+          const long kk = long(k) + j;
+          const double xb = double(b) + v * double(j) * d.dt / d.dx;
+          if (kk < 0 || kk >= long(d.nt) || xb < 0 || xb > double(d.nx - 1)) continue;
+          const auto b0 = std::min(std::size_t(xb), d.nx - 2);
+          const double f = xb - double(b0);
+          const std::size_t c = std::size_t(kk) * d.nx + b0;
+          if (!valid[c] || !valid[c + 1]) continue;
+          sum_g += (1 - f) * g[c] + f * g[c + 1];
+          ++n_g;
+        }
+        return n_g ? sum_g / n_g : -std::numeric_limits<double>::infinity();
+      };
+      std::vector<double> ts, xs;
+      for (std::size_t k = 0; k < d.nt; ++k) {
+        const double t = double(k) * d.dt, xc = u + v * (t - t_mid);
+        const long b_lo = std::max(1L, long(std::ceil((xc - band) / d.dx)));
+        const long b_hi = std::min(long(d.nx) - 2, long(std::floor((xc + band) / d.dx)));
+        if (b_hi - b_lo < 2) continue;
+        std::vector<double> row(std::size_t(b_hi - b_lo + 1));
+        for (long b = b_lo; b <= b_hi; ++b)
+          row[std::size_t(b - b_lo)] = valid[k * d.nx + std::size_t(b)]
+                                           ? along(k, b)
+                                           : -std::numeric_limits<double>::infinity();
+        const auto p = std::size_t(std::max_element(row.begin(), row.end()) - row.begin());
+        if (p == 0 || p + 1 == row.size() || !std::isfinite(row[p - 1]) ||
+            !std::isfinite(row[p + 1]))
+          continue; // the crest is not inside the band
+        const double l = row[p - 1], m = row[p], r = row[p + 1], den = l - 2 * m + r;
+        ts.push_back(t);
+        xs.push_back((double(b_lo) + double(p) + (den < 0 ? 0.5 * (l - r) / den : 0.0)) * d.dx);
+      }
+      rows = ts.size();
+      if (rows < min_rows / 2) break;
+      const LinearFit f = fit_line(ts, xs);
+      v = f.slope;
+      u = f.intercept + f.slope * t_mid;
+    }
+    if (rows < min_rows / 2 || v * sign <= 0) continue;
+    const double w = std::pow(double(rows), 3);
+    sum += v * w;
     weight += w;
-    ++used_ridges;
+    ++ridges;
   }
-  return {weight > 0 ? std::abs(sum / weight) : std::numeric_limits<double>::quiet_NaN(),
-          used_ridges};
+  return {weight > 0 ? std::abs(sum / weight) : std::numeric_limits<double>::quiet_NaN(), ridges};
 }
 
 } // namespace
@@ -339,10 +368,10 @@ SpeedPair line_fit_speeds(const SpaceTimeDiagram& d, const SpeedPair& guide) {
   check_size(d);
   // Windowed like the FFT method: without it, the diagram's hard edges
   // spread each family's power over all directions.
-  const Spectrum raw = spectrum(d);
+  const Spectrum raw = spectrum(d, tukey);
   SpeedPair out;
   for (int sign : {+1, -1}) {
-    // The fan keeps speeds within a factor 1.5 of the family's FFT speed.
+    // The fan keeps speeds within a factor 2 of the family's FFT speed.
     // A wider fan lets in the other family's aliases: narrow lines that move
     // about a bin per sample put power beyond the temporal Nyquist
     // frequency, which folds over to the other sign of omega.
@@ -357,12 +386,14 @@ SpeedPair line_fit_speeds(const SpaceTimeDiagram& d, const SpeedPair& guide) {
     // Undo the window where it is above 1/4 (zero elsewhere): the window's
     // slope would pull a wide stripe's maxima towards the centre.
     std::vector<double> g = inverse(f, d);
+    std::vector<char> valid(g.size(), 0);
     for (std::size_t k = 0; k < d.nt; ++k)
       for (std::size_t b = 0; b < d.nx; ++b) {
-        const double w = hann(k, d.nt) * hann(b, d.nx);
+        const double w = tukey(k, d.nt) * tukey(b, d.nx);
+        valid[k * d.nx + b] = w > 0.25;
         g[k * d.nx + b] = w > 0.25 ? g[k * d.nx + b] / w : 0.0;
       }
-    const auto [speed, n] = ridge_speed(g, d, sign, v);
+    const auto [speed, n] = ridge_speed(g, valid, d, sign, v);
     (sign > 0 ? out.v_down : out.v_up) = speed;
     (sign > 0 ? out.ridges_down : out.ridges_up) = n;
   }

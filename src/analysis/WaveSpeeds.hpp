@@ -36,12 +36,12 @@ struct WaveSpeeds {
 SpeedPair angular_fft_speeds(const SpaceTimeDiagram& d);
 
 // Line fit: each family is isolated by a fan filter in (k, omega) around
-// the speed `guide` gives it (within a factor 1.5; aliases of the other family
-// lie outside), its ridges are traced row by row (local maxima,
-// linked to the nearest maximum within reach in the next row), and a line
-// x = a + v t is fitted to every ridge of 20 points or more; the speed is the
-// mean of the ridges' slopes weighted by the inverse of their
-// variance (length^3).
+// the speed `guide` gives it (within a factor 2; aliases of the other family
+// lie outside) on a Tukey-windowed diagram. Its ridges are found by the Hough
+// transform (the lines along which the filtered diagram's mean is largest);
+// then a least-squares line x = a + v t is fitted to each ridge's crest, row
+// by row, and the speed is the mean of the ridges' slopes weighted by the
+// inverse of their variance (length^3).
 SpeedPair line_fit_speeds(const SpaceTimeDiagram& d, const SpeedPair& guide);
 
 // Both; throws std::invalid_argument for a diagram smaller than 8 x 8.

@@ -47,18 +47,17 @@ void expect_within(double measured, double truth, double rel, const char* what) 
   EXPECT_NEAR(measured, truth, rel * truth) << what << ": " << measured << " vs " << truth;
 }
 
-// Known limit (issue 5 stays open on it): with noise 0.3 the line fit reads
-// the slow stripes 2 to 12 % fast, so its upstream speed is checked without
-// noise below; the angular FFT meets 2 % on both families with noise.
 TEST(WaveSpeeds, BothMethodsRecoverBothFamiliesWithin2Percent) {
   // The paper's figure: v_surface = 0.82 m/s, v_up = 0.118 m/s.
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const auto d = two_families(0.82, 0.118, 0.3, seed);
     const auto w = hf::wave_speeds(d);
     expect_within(w.fft.v_down, 0.82, 0.02, "angular FFT, downstream");
     expect_within(w.fft.v_up, 0.118, 0.02, "angular FFT, upstream");
     expect_within(w.lines.v_down, 0.82, 0.02, "line fit, downstream");
+    expect_within(w.lines.v_up, 0.118, 0.02, "line fit, upstream");
     EXPECT_GE(w.lines.ridges_down, 3u);
+    EXPECT_GE(w.lines.ridges_up, 2u);
   }
 }
 
@@ -76,6 +75,7 @@ TEST(WaveSpeeds, OtherSpeedsToo) {
   expect_within(w.fft.v_down, 0.5, 0.02, "angular FFT, downstream");
   expect_within(w.fft.v_up, 0.2, 0.02, "angular FFT, upstream");
   expect_within(w.lines.v_down, 0.5, 0.02, "line fit, downstream");
+  expect_within(w.lines.v_up, 0.2, 0.02, "line fit, upstream");
 }
 
 TEST(WaveSpeeds, SteadyDiagramRemovesEachBinsMeanAndDropsEarlySamples) {
