@@ -41,6 +41,7 @@ std::vector<std::unique_ptr<Observer>> make_observers(const SceneSpec& scene, co
     p.z_base = scene.rough_base ? scene.rough_base->radius : 0.0;
     p.static_speed = h.static_speed;
     p.static_samples = h.static_samples;
+    p.release_speed = std::max(h.release_speed, h.static_speed);
     p.packing_fraction = h.packing_fraction;
     p.bin_width = h.bin_width > 0 ? h.bin_width : 2.0 * p.diameter;
     p.slice = h.slice > 0 ? h.slice : 0.5 * p.diameter;

@@ -27,7 +27,7 @@ HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
     if (s.state[i] != ParticleState::free || s.x[i] < 0 || s.x[i] >= m_p.length) continue;
     const int b = std::min(nb - 1, static_cast<int>(s.x[i] / m_p.bin_width));
     const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
-    if (speed < v_static && streak_ok(s.id[i])) {
+    if (tracks_streaks() ? streak_ok(s.id[i]) : speed < v_static) {
       m.static_grains += 1;
       const double r = s.radius[i];
       v_static_total += 4.0 / 3.0 * std::numbers::pi * r * r * r;
@@ -120,22 +120,25 @@ HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
 }
 
 bool HeapObserver::streak_ok(std::int64_t id) const {
-  if (m_p.static_samples <= 1) return true;
   const auto it = m_streak.find(id);
   return it != m_streak.end() && it->second >= m_p.static_samples;
 }
 
 void HeapObserver::update_streaks(const Simulation& sim) {
   const ParticleStore& s = sim.particles();
-  const double v_static = m_p.static_speed * std::sqrt(m_p.g * m_p.diameter); // [m/s]
+  const double v_static = m_p.static_speed * std::sqrt(m_p.g * m_p.diameter);   // [m/s]
+  const double v_release = m_p.release_speed * std::sqrt(m_p.g * m_p.diameter); // [m/s]
   std::unordered_map<std::int64_t, int> next; // grains that left are dropped
   next.reserve(m_streak.size() + 16);
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s.state[i] != ParticleState::free) continue;
     const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
-    if (speed >= v_static) continue;
     const auto it = m_streak.find(s.id[i]);
-    next[s.id[i]] = std::min(m_p.static_samples, (it == m_streak.end() ? 0 : it->second) + 1);
+    const int streak = it == m_streak.end() ? 0 : it->second;
+    if (speed < v_static)
+      next[s.id[i]] = std::min(m_p.static_samples, streak + 1);
+    else if (streak >= m_p.static_samples && speed < v_release)
+      next[s.id[i]] = streak; // a grain of the heap, shaken but not entrained
   }
   m_streak.swap(next);
 }
@@ -165,7 +168,7 @@ void HeapObserver::read_state(std::istream& in) {
 }
 
 void HeapObserver::observe(const Simulation& sim) {
-  if (m_p.static_samples > 1) update_streaks(sim);
+  if (tracks_streaks()) update_streaks(sim);
   m_last = measure(sim);
   const double t = sim.time();
   m_store.append("static_grains", t, m_last.static_grains);

@@ -7,7 +7,11 @@
 //   this threshold (docs/scene-format.md). With static_samples = K > 1 a
 //   grain must also have been slow at the K - 1 observations before: a grain
 //   of the flowing layer that is slow for an instant does not count, which
-//   takes most of the flicker out of the count.
+//   takes most of the flicker out of the count. With release_speed above
+//   static_speed the rule has hysteresis: a grain of the heap stays in it
+//   until its speed exceeds release_speed sqrt(g d). Grains of the heap are
+//   shaken by the impacts of the flow above them without leaving it; the
+//   grains the flow entrains move much faster than either threshold.
 // - A_t (counted): static grain volume / (packing fraction x W), as the paper
 //   counts it [m^2]; A_t (profile): the static heap's thickness above the base
 //   integrated along x, as a cross-check.
@@ -36,6 +40,7 @@ struct HeapParams {
   double z_base = 0;            // top of the base (height of the bare heap) [m]
   double static_speed = 0.1;    // threshold in units of sqrt(g d) [-]
   int static_samples = 1;       // observations in a row below it [-]
+  double release_speed = 0.1;   // a static grain leaves the heap above this [sqrt(g d)]
   double packing_fraction = 0.6;
   double bin_width = 0;                // x bins [m]
   double slice = 0;                    // z slices for velocity profiles [m]
@@ -65,7 +70,11 @@ public:
   Measure measure(const Simulation& sim) const;
 
 private:
-  // Consecutive slow observations per grain id, capped at static_samples.
+  // Consecutive slow observations per grain id, capped at static_samples;
+  // kept when a grain that has reached the cap is slower than release_speed.
+  bool tracks_streaks() const {
+    return m_p.static_samples > 1 || m_p.release_speed > m_p.static_speed;
+  }
   void update_streaks(const Simulation& sim);
   bool streak_ok(std::int64_t id) const;
   std::unordered_map<std::int64_t, int> m_streak;

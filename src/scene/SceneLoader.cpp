@@ -309,6 +309,10 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
       h.every_steps = hp->integer_or("every_steps", 0, 1, INT64_MAX);
       h.static_speed = hp->number_or("static_speed", 0.1, Range::positive());
       h.static_samples = static_cast<int>(hp->integer_or("static_samples", 1, 1, 1000));
+      h.release_speed = hp->number_or("release_speed", h.static_speed, Range::positive());
+      if (h.release_speed < h.static_speed)
+        hp->fail("release_speed",
+                 "must be at least static_speed (" + std::to_string(h.static_speed) + ")");
       h.packing_fraction = hp->number_or("packing_fraction", 0.6, {0, 0.75, true, false});
       h.bin_width = hp->number_or("bin_width", 0.0, Range::positive());
       h.slice = hp->number_or("slice", 0.0, Range::positive());

@@ -91,6 +91,7 @@ struct HeapObserveSpec {
   std::int64_t every_steps = 0;
   double static_speed = 0.1; // [sqrt(g d)]
   int static_samples = 1;    // slow in this many observations in a row [-]
+  double release_speed = 0;  // a static grain leaves the heap above this [sqrt(g d)]; 0: static_speed
   double packing_fraction = 0.6;
   double bin_width = 0; // [m], default 2 d
   double slice = 0;     // [m], default d / 2

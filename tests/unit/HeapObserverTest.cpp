@@ -158,4 +158,47 @@ TEST(HeapObserver, StaticSamplesNeedConsecutiveSlowObservations) {
   again.observe(*sim);
   EXPECT_EQ(store2.series().at("static_grains").value.back(), n_static);
 }
+
+// release_speed = 0.3 (hysteresis): a grain of the heap shaken to 0.02 m/s
+// (between 0.1 and 0.3 sqrt(g d) = 0.014 and 0.042 m/s) stays in it; at
+// 0.05 m/s it leaves, and it must be slow static_samples times to come back.
+// A grain that is not yet in the heap is not kept by the release speed.
+TEST(HeapObserver, ReleaseSpeedKeepsShakenGrainsOfTheHeap) {
+  int n_static = 0;
+  auto sim = make(n_static);
+  auto shaken = make(n_static, 0.02);
+  auto entrained = make(n_static, 0.05);
+  SeriesStore store;
+  HeapParams p = params();
+  p.static_samples = 2;
+  p.release_speed = 0.3;
+  HeapObserver heap(p, store);
+  auto count = [&] { return store.series().at("static_grains").value.back(); };
+  heap.observe(*shaken); // grain 0 never slow yet: not kept
+  EXPECT_EQ(count(), 0);
+  heap.observe(*sim);
+  heap.observe(*sim);
+  EXPECT_EQ(count(), n_static);
+  heap.observe(*shaken);
+  EXPECT_EQ(count(), n_static);
+  heap.observe(*shaken);
+  EXPECT_EQ(count(), n_static);
+  heap.observe(*entrained);
+  EXPECT_EQ(count(), n_static - 1);
+  heap.observe(*shaken);
+  EXPECT_EQ(count(), n_static - 1);
+  heap.observe(*sim);
+  EXPECT_EQ(count(), n_static - 1);
+  heap.observe(*sim);
+  EXPECT_EQ(count(), n_static);
+  // Without hysteresis the shaken grain drops out at once.
+  SeriesStore plain_store;
+  HeapParams plain = params();
+  plain.static_samples = 2;
+  HeapObserver no_hysteresis(plain, plain_store);
+  no_hysteresis.observe(*sim);
+  no_hysteresis.observe(*sim);
+  no_hysteresis.observe(*shaken);
+  EXPECT_EQ(plain_store.series().at("static_grains").value.back(), n_static - 1);
+}
 } // namespace hf
