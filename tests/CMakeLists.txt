@@ -25,7 +25,7 @@ heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp un
 heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp
               physics/ConservationTest.cpp physics/HistoryTest.cpp physics/SettleBoxTest.cpp
               physics/RollingResistanceTest.cpp physics/HopperTest.cpp
-              physics/HardCaseTest.cpp)
+              physics/HardCaseTest.cpp physics/MovingWallTest.cpp)
 heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp)
 # Sweeps render their figures: hf_app_render.
 heapflow_test(sweep_tests 2 app/SweepTest.cpp)

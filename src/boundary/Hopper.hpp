@@ -29,6 +29,13 @@ public:
   void write_state(std::ostream& out) const override;
   void read_state(std::istream& in) override;
   const Params& params() const { return m_p; }
+  // Steering (src/steer): a new rate [particles/s] and insertion box [m],
+  // from the next call on. Grains owed under the old rate stay owed.
+  void set_rate(double rate) { m_p.rate = rate; }
+  void set_region(const Vec3& lo, const Vec3& hi) {
+    m_p.region_min = lo;
+    m_p.region_max = hi;
+  }
 
 private:
   Params m_p;

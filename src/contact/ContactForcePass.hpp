@@ -236,7 +236,8 @@ private:
       g.ny = ny;
       g.nz = nz;
       g.delta = ri - d;
-      const double vrx = s.vx[i], vry = s.vy[i], vrz = s.vz[i];
+      const double vrx = s.vx[i] - p.velocity.x(), vry = s.vy[i] - p.velocity.y(),
+                   vrz = s.vz[i] - p.velocity.z();
       g.vn = vrx * nx + vry * ny + vrz * nz;
       g.m_eff = s.mass[i];
       g.dt = ctx.dt;

@@ -9,6 +9,9 @@ namespace hf {
 struct Plane {
   Vec3 point{0, 0, 0};  // a point on the plane [m]
   Vec3 normal{0, 0, 1}; // unit normal, into the domain [-]
+  // Set only while Simulation::move_wall moves it: the contact laws see the
+  // grain's velocity relative to the wall.
+  Vec3 velocity{0, 0, 0}; // [m/s]
   std::string name;
 };
 

@@ -60,7 +60,51 @@ void Simulation::rebuild_neighbors(std::vector<std::uint32_t> new_to_old) {
   m_ref_x = m_store.x;
   m_ref_y = m_store.y;
   m_ref_z = m_store.z;
+  m_wall_travel = 0;
   ++m_rebuilds;
+}
+
+BoundaryOperator* Simulation::boundary(const std::string& name) {
+  for (auto& b : m_boundaries)
+    if (b->name() == name) return b.get();
+  return nullptr;
+}
+
+void Simulation::move_wall(std::size_t wall, const Vec3& target, double speed) {
+  if (wall >= m_walls.size()) throw std::out_of_range("move_wall: no wall " + std::to_string(wall));
+  if (!(speed > 0)) throw std::invalid_argument("move_wall: the speed must be positive");
+  m_wall_motion.resize(m_walls.size());
+  m_wall_motion[wall] = {target, speed, true};
+  m_walls_moving = true;
+}
+
+void Simulation::advance_walls() {
+  bool any = false;
+  double travel = 0;
+  for (std::size_t w = 0; w < m_wall_motion.size(); ++w) {
+    WallMotion& m = m_wall_motion[w];
+    Plane& p = m_walls[w];
+    if (!m.active) {
+      p.velocity = Vec3(0, 0, 0);
+      continue;
+    }
+    const Vec3 to_go = m.target - p.point;
+    const double dist = to_go.norm(), reach = m.speed * m_dt; // [m]
+    if (dist <= reach) { // arrives this step: the last stretch at dist/dt
+      p.velocity = to_go / m_dt;
+      p.point = m.target;
+      m.active = false;
+      travel = std::max(travel, dist);
+      any = true; // one more step to set its velocity back to zero
+      continue;
+    }
+    p.velocity = to_go * (m.speed / dist);
+    p.point += p.velocity * m_dt;
+    travel = std::max(travel, reach);
+    any = true;
+  }
+  m_wall_travel += travel;
+  m_walls_moving = any;
 }
 
 double Simulation::cell_size() const {
@@ -82,10 +126,14 @@ void Simulation::compute_forces() {
 void Simulation::step(std::int64_t n) {
   // Rebuild when a particle may have moved half the skin: then no pair closer
   // than its contact distance can be missing from the list.
+  // A moving wall uses up the same half skin: a grain and a wall that
+  // approach each other by skin/2 in all must trigger a rebuild.
   const double trigger = 0.25 * m_skin * m_skin;
   for (std::int64_t k = 0; k < n; ++k) {
     const double moved = verlet_first_half(m_store, m_dt, m_rotation, m_ref_x, m_ref_y, m_ref_z);
-    if (moved > trigger) rebuild_neighbors();
+    if (m_walls_moving) advance_walls();
+    if (moved > trigger || (m_wall_travel > 0 && std::sqrt(moved) + m_wall_travel > 0.5 * m_skin))
+      rebuild_neighbors();
     compute_forces();
     verlet_second_half(m_store, m_dt, m_rotation);
     ++m_step;

@@ -41,6 +41,18 @@ public:
   // Rebuilds the neighbour lists now (tests use it to show history survives).
   void rebuild_neighbors();
   const std::vector<std::unique_ptr<BoundaryOperator>>& boundaries() const { return m_boundaries; }
+  // The boundary operator of that name() (hopper, outlet, ...), or nullptr;
+  // a steering front end changes its settings between steps.
+  BoundaryOperator* boundary(const std::string& name);
+
+  // Steering between steps (src/steer): a new gravity vector, and a wall
+  // that moves in a straight line to `target` at `speed` [m/s], one step at a
+  // time, so that it pushes grains through contact and never jumps through
+  // them (it moves speed * dt per step, a small fraction of the overlap the
+  // contact law allows). A moved wall is not part of the checkpoint.
+  void set_gravity(const Vec3& g) { m_gravity = g; }
+  void move_wall(std::size_t wall, const Vec3& target, double speed);
+  bool walls_moving() const { return m_walls_moving; }
   // Every boundary operator's counters (inserted, removed, m_out_kg, ...).
   Counters boundary_counters() const;
   int boundary_every() const { return m_boundary_every; }
@@ -78,6 +90,7 @@ private:
   double cell_size() const; // grid cell >= the largest cut-off 2 R_max + skin [m]
   void build_lists();       // pair and wall lists from the current grid and positions
   void apply_boundaries();
+  void advance_walls(); // moves the walls in motion by one step
   // new_to_old maps the current particles to those the old lists index
   // (none = a particle added since).
   void rebuild_neighbors(std::vector<std::uint32_t> new_to_old);
@@ -101,6 +114,14 @@ private:
   std::int64_t m_step = 0;
   std::int64_t m_rebuilds = 0;
   bool m_rotation = false;
+  struct WallMotion {
+    Vec3 target{0, 0, 0};
+    double speed = 0; // [m/s]
+    bool active = false;
+  };
+  std::vector<WallMotion> m_wall_motion; // one per wall
+  bool m_walls_moving = false;
+  double m_wall_travel = 0; // largest distance a wall moved since the last rebuild [m]
 };
 
 } // namespace hf
