@@ -51,7 +51,7 @@ void growth_figure(Canvas& canvas, const Series& area, const std::optional<Growt
     inset = semi;
   }
   draw_chart(canvas, main, inset, {0.50, 0.16, 0.42, 0.42});
-  canvas.write_png(png);
+  if (!png.empty()) canvas.write_png(png);
 }
 
 void outflow_figure(Canvas& canvas, const Series& m_out, const Series& q_out,
@@ -61,7 +61,7 @@ void outflow_figure(Canvas& canvas, const Series& m_out, const Series& q_out,
   ChartSpec inset{"", "t [s]", "Q_out [kg/s]", {}, false, false, {}, {}};
   inset.curves.push_back({q_out.t, q_out.value, "", kFit, false, 1.5f});
   draw_chart(canvas, main, inset, {0.12, 0.52, 0.40, 0.36});
-  canvas.write_png(png);
+  if (!png.empty()) canvas.write_png(png);
 }
 
 void spacetime_figure(Canvas& canvas, const SpaceTime& h, double t_from, const std::string& png) {
@@ -81,7 +81,7 @@ void spacetime_figure(Canvas& canvas, const SpaceTime& h, double t_from, const s
       img.values.push_back(h.h[k * nb + b] - mean[b]);
   }
   draw_image_chart(canvas, img);
-  canvas.write_png(png);
+  if (!png.empty()) canvas.write_png(png);
 }
 
 void tau_phi_figure(Canvas& canvas, const std::vector<RunPoint>& runs, const std::string& png) {
@@ -94,7 +94,7 @@ void tau_phi_figure(Canvas& canvas, const std::vector<RunPoint>& runs, const std
   }
   c.curves.push_back(pts);
   draw_chart(canvas, c);
-  canvas.write_png(png);
+  if (!png.empty()) canvas.write_png(png);
 }
 
 void gamma_h_figure(Canvas& canvas, const std::vector<RunPoint>& runs,
@@ -117,7 +117,7 @@ void gamma_h_figure(Canvas& canvas, const std::vector<RunPoint>& runs,
     c.curves.push_back(l);
   }
   draw_chart(canvas, c);
-  canvas.write_png(png);
+  if (!png.empty()) canvas.write_png(png);
 }
 
 } // namespace hf::render

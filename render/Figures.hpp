@@ -1,6 +1,7 @@
 #pragma once
 // The paper's figures (Taberlet et al., Figs. 2 to 5) from recorded series:
-// each function draws on the canvas and writes one PNG.
+// each function draws on the canvas and writes one PNG (none when png is
+// empty: the front end reads the canvas back instead).
 #include "Canvas.hpp"
 #include "analysis/GrowthFit.hpp"
 #include "analysis/LinearFit.hpp"
