@@ -50,6 +50,7 @@ endif()
 # render/ first: it defines heapflow_render_executable(), which src/app uses.
 add_subdirectory(render)
 add_subdirectory(src)
+add_subdirectory(ui) # optional: sets HEAPFLOW_HAVE_UI
 
 if(HEAPFLOW_TESTS)
   enable_testing()

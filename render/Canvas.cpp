@@ -68,6 +68,14 @@ std::vector<std::uint8_t> Canvas::rgb_top_down() {
   return out;
 }
 
+vtkSmartPointer<vtkImageData> image_from_rgb(const std::uint8_t* rgb, int width, int height) {
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(width, height, 1);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  std::memcpy(image->GetScalarPointer(), rgb, std::size_t(width) * std::size_t(height) * 3);
+  return image;
+}
+
 void write_png(vtkImageData* image, const std::string& path) {
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);

@@ -45,5 +45,7 @@ private:
 };
 
 void write_png(vtkImageData* image, const std::string& path);
+// An RGB image of width x height from bytes in OpenGL's order (bottom row first).
+vtkSmartPointer<vtkImageData> image_from_rgb(const std::uint8_t* rgb, int width, int height);
 
 } // namespace hf::render

@@ -49,3 +49,21 @@ target_compile_definitions(render_tests PRIVATE ${HF_TEST_DEFS})
 heapflow_render_executable(render_tests)
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 120 ENVIRONMENT "OMP_NUM_THREADS=1;DISPLAY=")
+
+# The front end under Xvfb (xvfb-run from Debian's xvfb): a script changes Q_in
+# and W through the command layer, runs, analyses and compares a screenshot of
+# the window with tests/ui/baselines/smoke.png. Update the baseline with
+#   xvfb-run -a build/release/ui/heapflow-ui tests/scenes/good_channel.toml \
+#     --size 800 --script tests/ui/smoke.script --update-baselines
+if(HEAPFLOW_HAVE_UI)
+  find_program(XVFB_RUN xvfb-run REQUIRED)
+  add_test(NAME UI.SmokeUnderXvfb
+           COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24"
+                   $<TARGET_FILE:heapflow-ui> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
+                   --size 800 --threads 1 --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/smoke.script
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(UI.SmokeUnderXvfb PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+  add_test(NAME UI.SaysSoWithoutADisplay COMMAND $<TARGET_FILE:heapflow-ui>)
+  set_tests_properties(UI.SaysSoWithoutADisplay PROPERTIES ENVIRONMENT "DISPLAY=;WAYLAND_DISPLAY="
+                       PASS_REGULAR_EXPRESSION "no display.*heapflow run, heapflow render")
+endif()

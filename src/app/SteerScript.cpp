@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -102,7 +103,15 @@ std::vector<ScriptLine> read_script(const std::string& path) {
   if (!in) throw InputError(fmt::format("{}: cannot read the script", path));
   std::stringstream text;
   text << in.rdbuf();
-  return parse_script(text.str(), path);
+  auto lines = parse_script(text.str(), path);
+  // Baselines live beside the script that names them.
+  const auto dir = std::filesystem::path(path).parent_path();
+  for (auto& l : lines)
+    if (auto* a = std::get_if<WindowAction>(&l.action))
+      if (auto* e = std::get_if<ExpectImage>(a);
+          e && std::filesystem::path(e->baseline).is_relative())
+        e->baseline = (dir / e->baseline).string();
+  return lines;
 }
 
 } // namespace hf::steer

@@ -13,6 +13,7 @@
 //   wait_wall         frames until the side wall has reached its gap
 //   screenshot FILE   the window as a PNG
 //   expect_image FILE [TOL]  the last screenshot against a baseline PNG
+//                     (FILE relative to the script's directory)
 //   print             one line of state on standard output
 //   quit
 //

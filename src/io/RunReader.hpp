@@ -4,16 +4,13 @@
 // analysis consumers use this and never the simulation (design.md).
 #include "io/FrameView.hpp"
 #include "io/H5Handle.hpp"
+#include "observe/SeriesStore.hpp" // hf::Series: t and value
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace hf {
-
-struct Series {
-  std::vector<double> t, value; // [s], unit in the series name
-};
 
 // h(x, t): h[k * x.size() + b] is the flow height in bin b at time t[k] [m].
 struct SpaceTime {
