@@ -166,6 +166,31 @@ int main(int argc, char** argv) {
     fmt::print("{:>8} {:>10} {:>10.2f} {:>22.3e}\n", threads, steps, wall, n * steps / wall);
   }
 
+  // Where a step's time goes (Simulation's step profile, 2 threads).
+  {
+    auto run = with_law(spec, bench.derived, sim->particles(), 0.04);
+    omp_set_num_threads(2);
+    run->step(200);
+    run->set_profiling(true);
+    const auto t0 = std::chrono::steady_clock::now();
+    run->step(steps);
+    const double wall = seconds_since(t0);
+    const StepProfile& p = run->profile();
+    const double per = 1e9 / (static_cast<double>(n) * static_cast<double>(steps));
+    fmt::print("\nprofile (2 threads, {} steps, {} rebuilds): ns/particle-step and share\n", steps,
+               p.rebuilds);
+    const double neighbor = p.neighbor - p.sort;
+    for (const auto& [name, sec] :
+         {std::pair<const char*, double>{"pair forces (contact law)", p.pair_forces},
+          {"reduction + wall contacts", p.reduce_walls},
+          {"integration (velocity Verlet)", p.integrate},
+          {"neighbour rebuild (grid + list + history)", neighbor},
+          {"spatial sort", p.sort},
+          {"boundaries", p.boundaries}})
+      fmt::print("{:>44} {:>10.1f} {:>6.1f} %\n", name, sec * per, 100 * sec / wall);
+    fmt::print("{:>44} {:>10.1f}\n", "total (wall clock)", wall * per);
+  }
+
   // Effect selection: the same packing with only the effects named. Over
   // the short timed run the bed without side walls hardly moves.
   fmt::print("\neffect selection (2 threads, {} steps): time per particle-step\n", steps);

@@ -67,3 +67,16 @@ if(HEAPFLOW_HAVE_UI)
   set_tests_properties(UI.SaysSoWithoutADisplay PROPERTIES ENVIRONMENT "DISPLAY=;WAYLAND_DISPLAY="
                        PASS_REGULAR_EXPRESSION "no display.*heapflow run, heapflow render")
 endif()
+
+# Hard case, a dense pile of 10,000 grains at rest for 2e5 steps: two tests
+# with a fixture (the pile settles, then stays at rest), each on both cores.
+add_executable(pile_tests physics/DensePileTest.cpp)
+target_link_libraries(pile_tests PRIVATE hf_app GTest::gtest GTest::gtest_main)
+target_compile_definitions(pile_tests PRIVATE ${HF_TEST_DEFS})
+add_test(NAME HardCase.DensePileSettles COMMAND pile_tests --gtest_filter=DensePile.Settles)
+add_test(NAME HardCase.DensePileStaysAtRestFor2e5Steps
+         COMMAND pile_tests --gtest_filter=DensePile.StaysAtRestFor2e5Steps)
+set_tests_properties(HardCase.DensePileSettles PROPERTIES FIXTURES_SETUP dense_pile
+                     PROCESSORS 2 TIMEOUT 300)
+set_tests_properties(HardCase.DensePileStaysAtRestFor2e5Steps PROPERTIES
+                     FIXTURES_REQUIRED dense_pile PROCESSORS 2 TIMEOUT 300)

@@ -107,7 +107,9 @@ std::vector<Case> cases(bool quick) {
   // 3. ssh_quick: the heap's observables against the finest run.
   {
     Case q{"ssh_quick", find_scene("ssh_quick"), {}, {}, {}, true};
-    q.base = {quick ? "time.duration=2.5" : "time.duration=4.0"};
+    // About 3 tau (tau ~ 1.7 s after a 0.7 s onset) in quick mode: tau needs
+    // the plateau in the window; the full mode runs the scene's 10 s.
+    q.base = {quick ? "time.duration=6.0" : "time.duration=10.0"};
     q.settings =
         dt_settings(quick ? std::vector<int>{20, 50, 100} : std::vector<int>{10, 20, 50, 100, 200},
                     quick ? 100 : 200);

@@ -21,10 +21,10 @@ public:
   using Params = typename Law::Params;
   explicit ContactForcePass(const Params& p) : m_params(p) {}
 
-  void compute(ParticleStore& s, const ForceContext& ctx) override {
+  void compute_pair_forces(const ParticleStore& s, const ForceContext& ctx) override {
     pair_pass(s, ctx);
-    reduce(s, ctx);
   }
+  void reduce_forces(ParticleStore& s, const ForceContext& ctx) override { reduce(s, ctx); }
 
   void carry_history(const PairList& old_pairs, const WallList& old_walls,
                      const PairList& new_pairs, const WallList& new_walls,

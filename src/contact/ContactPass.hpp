@@ -27,8 +27,15 @@ struct ForceContext {
 class ContactPass {
 public:
   virtual ~ContactPass() = default;
-  // Sets every particle's force and torque: gravity, pair contacts, wall contacts.
-  virtual void compute(ParticleStore& store, const ForceContext& ctx) = 0;
+  // Sets every particle's force and torque: gravity, pair contacts, wall
+  // contacts. Two passes, timed apart by the step profile: each pair's force
+  // into a per-pair buffer, then each particle's sum (with its walls).
+  void compute(ParticleStore& store, const ForceContext& ctx) {
+    compute_pair_forces(store, ctx);
+    reduce_forces(store, ctx);
+  }
+  virtual void compute_pair_forces(const ParticleStore& store, const ForceContext& ctx) = 0;
+  virtual void reduce_forces(ParticleStore& store, const ForceContext& ctx) = 0;
   // After a neighbour rebuild: carries the history of each contact present in
   // both lists. new_to_old maps new particle indices to those of the old lists.
   virtual void carry_history(const PairList& old_pairs, const WallList& old_walls,

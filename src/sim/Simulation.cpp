@@ -5,6 +5,7 @@
 #include "integrate/VelocityVerlet.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -45,6 +46,7 @@ void Simulation::rebuild_neighbors(std::vector<std::uint32_t> new_to_old) {
   // Spatial sort: particles of one cell become neighbours in memory, so the
   // contact loops read nearby cache lines (counting sort by cell, stable).
   if (m_sort_every > 0 && m_rebuilds % m_sort_every == 0) {
+    const auto t0 = std::chrono::steady_clock::now();
     const std::vector<std::uint32_t> order = m_grid.order();
     m_store.permute(order);
     std::vector<std::uint32_t> composed(order.size());
@@ -52,6 +54,9 @@ void Simulation::rebuild_neighbors(std::vector<std::uint32_t> new_to_old) {
       composed[k] = new_to_old[order[k]];
     new_to_old.swap(composed);
     m_grid.bin(m_store, cell, m_box);
+    if (m_profiling) // counted in the neighbour time too; the split subtracts it
+      m_profile.sort +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   PairList old_pairs = std::move(m_pairs);
   WallList old_walls = std::move(m_wall_list);
@@ -124,22 +129,56 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::step(std::int64_t n) {
+  if (m_profiling)
+    step_impl<true>(n);
+  else
+    step_impl<false>(n);
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double lap(Clock::time_point& t) { // seconds since t, and t = now
+  const auto now = Clock::now();
+  const double s = std::chrono::duration<double>(now - t).count();
+  t = now;
+  return s;
+}
+} // namespace
+
+template <bool Profile> void Simulation::step_impl(std::int64_t n) {
   // Rebuild when a particle may have moved half the skin: then no pair closer
   // than its contact distance can be missing from the list.
   // A moving wall uses up the same half skin: a grain and a wall that
   // approach each other by skin/2 in all must trigger a rebuild.
   const double trigger = 0.25 * m_skin * m_skin;
+  Clock::time_point t;
+  if constexpr (Profile) t = Clock::now();
   for (std::int64_t k = 0; k < n; ++k) {
     const double moved = verlet_first_half(m_store, m_dt, m_rotation, m_ref_x, m_ref_y, m_ref_z);
     if (m_walls_moving) advance_walls();
-    if (moved > trigger || (m_wall_travel > 0 && std::sqrt(moved) + m_wall_travel > 0.5 * m_skin))
+    if constexpr (Profile) m_profile.integrate += lap(t);
+    if (moved > trigger || (m_wall_travel > 0 && std::sqrt(moved) + m_wall_travel > 0.5 * m_skin)) {
       rebuild_neighbors();
-    compute_forces();
+      if constexpr (Profile) {
+        m_profile.neighbor += lap(t);
+        ++m_profile.rebuilds;
+      }
+    }
+    const ForceContext ctx{&m_pairs, &m_wall_list, &m_walls, m_gravity, m_dt, m_box};
+    m_contact->compute_pair_forces(m_store, ctx);
+    if constexpr (Profile) m_profile.pair_forces += lap(t);
+    m_contact->reduce_forces(m_store, ctx);
+    if constexpr (Profile) m_profile.reduce_walls += lap(t);
     verlet_second_half(m_store, m_dt, m_rotation);
     ++m_step;
     m_time = static_cast<double>(m_step) * m_dt;
-    if (!m_boundaries.empty() && m_step % m_boundary_every == 0) apply_boundaries();
+    if constexpr (Profile) m_profile.integrate += lap(t);
+    if (!m_boundaries.empty() && m_step % m_boundary_every == 0) {
+      apply_boundaries();
+      if constexpr (Profile) m_profile.boundaries += lap(t);
+    }
   }
+  if constexpr (Profile) m_profile.steps += n;
 }
 
 void Simulation::apply_boundaries() {

@@ -33,11 +33,25 @@ struct SimulationSetup {
   double r_max_hint = 0; // largest radius that can appear (hopper) [m]
 };
 
+// Wall-clock seconds per part of the step, summed while profiling is on
+// (bench/, heapflow info does not need it). Walls are part of the reduction.
+struct StepProfile {
+  double integrate = 0, neighbor = 0, sort = 0, pair_forces = 0, reduce_walls = 0,
+         boundaries = 0; // [s]
+  std::int64_t steps = 0, rebuilds = 0;
+};
+
 class Simulation {
 public:
   explicit Simulation(SimulationSetup setup);
 
   void step(std::int64_t n = 1);
+  // Times each part of the step from now on (a clock read per part per step).
+  void set_profiling(bool on) {
+    m_profiling = on;
+    m_profile = StepProfile{};
+  }
+  const StepProfile& profile() const { return m_profile; }
   // Rebuilds the neighbour lists now (tests use it to show history survives).
   void rebuild_neighbors();
   const std::vector<std::unique_ptr<BoundaryOperator>>& boundaries() const { return m_boundaries; }
@@ -91,6 +105,7 @@ private:
   void build_lists();       // pair and wall lists from the current grid and positions
   void apply_boundaries();
   void advance_walls(); // moves the walls in motion by one step
+  template <bool Profile> void step_impl(std::int64_t n);
   // new_to_old maps the current particles to those the old lists index
   // (none = a particle added since).
   void rebuild_neighbors(std::vector<std::uint32_t> new_to_old);
@@ -121,6 +136,8 @@ private:
   };
   std::vector<WallMotion> m_wall_motion; // one per wall
   bool m_walls_moving = false;
+  bool m_profiling = false;
+  StepProfile m_profile;
   double m_wall_travel = 0; // largest distance a wall moved since the last rebuild [m]
 };
 

@@ -1,0 +1,98 @@
+// Hard case: a dense pile of 10,000 grains at rest for 2e5 steps
+// (tests/scenes/hard/dense_pile.toml). Two CTest tests sharing a fixture, so
+// that each stays under two minutes: DensePile.Settles pours the pile and
+// saves its state; DensePile.StaysAtRest continues from it for 2e5 steps.
+// Both run on 2 threads (PROCESSORS 2 in tests/CMakeLists.txt).
+//
+// Bounds, from the pile's own energy scale: its potential energy above the
+// floor is about N m g H/2 = 1e4 x 1.3e-6 kg x 9.81 m/s^2 x 10 mm = 1.3e-3 J.
+// - Settled: kinetic energy below 1e-9 J, a millionth of that.
+// - At rest: the kinetic energy stays below the settled bound all along, the
+//   mean over the last tenth is not above the mean over the first tenth (it
+//   does not grow), and no NaN appears.
+#include "scene/Build.hpp"
+#include "scene/SceneSpec.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace hf {
+namespace {
+
+constexpr double kSettledKe = 1e-9; // [J]
+const char* const kState = "/tmp/hf_dense_pile.state";
+
+BuiltScene pile() {
+  return build(load_scene(std::string(HEAPFLOW_SOURCE_DIR) + "/tests/scenes/hard/dense_pile.toml"));
+}
+
+double kinetic(const ParticleStore& s) { // translation + rotation [J]
+  double ke = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double i_mom = s.mass[i] * 0.4 * s.radius[i] * s.radius[i]; // solid sphere
+    ke += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]) +
+          0.5 * i_mom * (s.wx[i] * s.wx[i] + s.wy[i] * s.wy[i] + s.wz[i] * s.wz[i]);
+  }
+  return ke;
+}
+
+TEST(DensePile, Settles) {
+  omp_set_num_threads(2);
+  BuiltScene b = pile();
+  Simulation& sim = *b.sim;
+  ASSERT_EQ(sim.particles().size(), 10000u);
+  double ke = kinetic(sim.particles());
+  // At most 1.5e5 steps (0.21 s: the lattice falls about 3 mm in 25 ms).
+  while (sim.step_count() < 150000 && (sim.step_count() < 20000 || ke >= kSettledKe)) {
+    sim.step(5000);
+    ke = kinetic(sim.particles());
+    ASSERT_LT(sim.first_nonfinite(), 0) << "NaN at step " << sim.step_count();
+  }
+  std::printf("dense pile: settled in %lld steps, kinetic energy %.3e J\n",
+              static_cast<long long>(sim.step_count()), ke);
+  ASSERT_LT(ke, kSettledKe) << "not settled after " << sim.step_count() << " steps";
+  std::ofstream out(kState, std::ios::binary);
+  sim.write_state(out);
+  ASSERT_TRUE(out.good());
+}
+
+TEST(DensePile, StaysAtRestFor2e5Steps) {
+  omp_set_num_threads(2);
+  ASSERT_TRUE(std::filesystem::exists(kState)) << "DensePile.Settles must run first";
+  BuiltScene b = pile();
+  Simulation& sim = *b.sim;
+  std::ifstream in(kState, std::ios::binary);
+  sim.read_state(in);
+  const std::int64_t start = sim.step_count(), steps = 200000, every = 2000;
+  std::vector<double> ke;
+  ke.push_back(kinetic(sim.particles()));
+  for (std::int64_t done = 0; done < steps; done += every) {
+    sim.step(every);
+    ASSERT_LT(sim.first_nonfinite(), 0) << "NaN at step " << sim.step_count();
+    ke.push_back(kinetic(sim.particles()));
+    ASSERT_LT(ke.back(), kSettledKe)
+        << "kinetic energy " << ke.back() << " J at step " << sim.step_count();
+  }
+  EXPECT_EQ(sim.step_count(), start + steps);
+  const std::size_t tenth = ke.size() / 10;
+  double first = 0, last = 0;
+  for (std::size_t k = 0; k < tenth; ++k) {
+    first += ke[k] / double(tenth);
+    last += ke[ke.size() - 1 - k] / double(tenth);
+  }
+  EXPECT_LE(last, first) << "the kinetic energy grows at rest";
+  double worst = 0;
+  for (double k : ke)
+    worst = std::max(worst, k);
+  std::printf("dense pile at rest for %lld steps: kinetic energy %.3e J at the start, mean %.3e J "
+              "over the first tenth, %.3e J over the last, largest %.3e J\n",
+              static_cast<long long>(steps), ke.front(), first, last, worst);
+}
+
+} // namespace
+} // namespace hf
