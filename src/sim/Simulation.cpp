@@ -123,9 +123,12 @@ void Simulation::build_lists() {
   build_wall_list(m_store, m_walls, m_skin, m_wall_list);
 }
 
+ForceContext Simulation::force_context() const {
+  return {&m_pairs, &m_wall_list, &m_walls, m_gravity, m_dt, m_box};
+}
+
 void Simulation::compute_forces() {
-  ForceContext ctx{&m_pairs, &m_wall_list, &m_walls, m_gravity, m_dt, m_box};
-  m_contact->compute(m_store, ctx);
+  m_contact->compute(m_store, force_context());
 }
 
 void Simulation::step(std::int64_t n) {
@@ -164,7 +167,7 @@ template <bool Profile> void Simulation::step_impl(std::int64_t n) {
         ++m_profile.rebuilds;
       }
     }
-    const ForceContext ctx{&m_pairs, &m_wall_list, &m_walls, m_gravity, m_dt, m_box};
+    const ForceContext ctx = force_context();
     m_contact->compute_pair_forces(m_store, ctx);
     if constexpr (Profile) m_profile.pair_forces += lap(t);
     m_contact->reduce_forces(m_store, ctx);

@@ -101,8 +101,9 @@ public:
 
 private:
   void compute_forces();
-  double cell_size() const; // grid cell >= the largest cut-off 2 R_max + skin [m]
-  void build_lists();       // pair and wall lists from the current grid and positions
+  ForceContext force_context() const; // this step's lists, walls, gravity and dt
+  double cell_size() const;           // grid cell >= the largest cut-off 2 R_max + skin [m]
+  void build_lists();                 // pair and wall lists from the current grid and positions
   void apply_boundaries();
   void advance_walls(); // moves the walls in motion by one step
   template <bool Profile> void step_impl(std::int64_t n);
