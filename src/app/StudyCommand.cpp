@@ -48,6 +48,17 @@ double group(const nlohmann::json& a, const char* g, const char* k) {
   return a.contains(g) && a[g].contains(k) && a[g][k].is_number() ? a[g][k].get<double>() : NAN;
 }
 
+// k_n softened by each factor (e fixed: the damping follows k_n), and the
+// skin halved and doubled, for a case whose scene has this k_n [N/m] and skin [m].
+void add_softening_and_skin(std::vector<Setting>& out, double k_n, double skin,
+                            const std::vector<int>& factors) {
+  for (int f : factors)
+    out.push_back({fmt::format("k_n / {}", f), {fmt::format("contact.k_n={}", k_n / f)}, false});
+  for (double x : {0.5, 2.0})
+    out.push_back(
+        {fmt::format("skin x {}", x), {fmt::format("neighbor.skin={}", skin * x)}, false});
+}
+
 std::vector<Setting> dt_settings(const std::vector<int>& ratios, int reference) {
   std::vector<Setting> out;
   for (int r : ratios) {
@@ -91,13 +102,7 @@ std::vector<Case> cases(bool quick) {
     sb.settings = dt_settings(quick ? std::vector<int>{10, 20, 50, 100}
                                     : std::vector<int>{10, 20, 50, 100, 200},
                               quick ? 100 : 200);
-    for (int f : {4, 16, 64})
-      sb.settings.push_back(
-          {fmt::format("k_n / {}", f), {fmt::format("contact.k_n={}", 1e4 / f)}, false});
-    for (double skin : {0.5, 2.0})
-      sb.settings.push_back({fmt::format("skin x {}", skin),
-                             {fmt::format("neighbor.skin={}", 0.00015 * skin)},
-                             false});
+    add_softening_and_skin(sb.settings, 1e4, 0.00015, {4, 16, 64});
     // The bed's height only: its residual largest speed (1e-5 to 1e-3 m/s)
     // measures how far it has come to rest, not an error of the method.
     sb.observables = {
@@ -113,13 +118,8 @@ std::vector<Case> cases(bool quick) {
     q.settings =
         dt_settings(quick ? std::vector<int>{20, 50, 100} : std::vector<int>{10, 20, 50, 100, 200},
                     quick ? 100 : 200);
-    for (int f : quick ? std::vector<int>{4, 16} : std::vector<int>{4, 16, 64})
-      q.settings.push_back(
-          {fmt::format("k_n / {}", f), {fmt::format("contact.k_n={}", 4e3 / f)}, false});
-    for (double skin : {0.5, 2.0})
-      q.settings.push_back({fmt::format("skin x {}", skin),
-                            {fmt::format("neighbor.skin={}", 0.0012 * skin)},
-                            false});
+    add_softening_and_skin(q.settings, 4e3, 0.0012,
+                           quick ? std::vector<int>{4, 16} : std::vector<int>{4, 16, 64});
     q.observables = {
         {"phi_inf", "deg", [](auto&, auto& a) { return group(a, "steady", "phi_inf_deg"); }, NAN},
         {"tau", "s", [](auto&, auto& a) { return group(a, "growth", "tau_s"); }, NAN},
