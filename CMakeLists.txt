@@ -30,6 +30,20 @@ endif()
 # Bit-for-bit results: no fused multiply-add contraction that could differ between
 # code paths, and no fast-math reassociation.
 add_compile_options(-ffp-contract=off)
+# sqrt as one instruction (no errno branch), so the contact law's SIMD loop
+# vectorises; the results are the same correctly rounded square roots.
+# -fno-trapping-math lets the vectoriser turn the laws' selects into blends
+# (no FP exception is ever trapped here; every value is still IEEE-rounded).
+add_compile_options(-fno-math-errno -fno-trapping-math)
+# The instruction set to compile for. x86-64-v3 (the default) has AVX2, so the
+# contact law runs 4 doubles wide; results are the same bit for bit at any
+# width, since every lane does the same IEEE operations and contraction is off.
+# Set to "" for the compiler's portable default (SSE2). ("native" on AVX-512
+# machines trips GCC 12's -Wmaybe-uninitialized inside avx512fintrin.h.)
+set(HEAPFLOW_ARCH "x86-64-v3" CACHE STRING "Value of -march, or empty for the compiler's default")
+if(HEAPFLOW_ARCH)
+  add_compile_options(-march=${HEAPFLOW_ARCH})
+endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

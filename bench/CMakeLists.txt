@@ -4,3 +4,6 @@ target_compile_definitions(bench_dense_bed PRIVATE HEAPFLOW_SOURCE_DIR="${PROJEC
 
 add_executable(bench_render bench_render.cpp)
 heapflow_render_executable(bench_render)
+
+add_executable(bench_peer_scenes bench_peer_scenes.cpp)
+target_link_libraries(bench_peer_scenes PRIVATE hf_sim CLI11::CLI11)

@@ -1,17 +1,20 @@
 #pragma once
 // The pair and wall force loops, written once for every contact law.
 //
-// Determinism (design.md, "Hot loops"): each pair's force is computed once into
-// a per-pair buffer; then every particle sums its own contacts in a fixed
-// order (its row, then its reverse row, then its walls). No atomics, and the
-// result is bit-identical for any number of threads.
+// Determinism (design.md, "Hot loops"): each pair's force is computed once
+// (in blocks, by the SIMD loop of contact/PairBlock.hpp) into a per-pair buffer; then every
+// particle sums its own contacts in a fixed order (its row, then its reverse row, then its walls).
+// No atomics, and the result is bit-identical for any number of threads.
 #include "contact/ContactLaw.hpp"
 #include "contact/ContactPass.hpp"
+#include "contact/PairBlock.hpp"
 #include "core/BinaryIO.hpp"
 
 #include <cmath>
 #include <istream>
 #include <limits>
+#include <memory>
+#include <omp.h>
 #include <ostream>
 
 namespace hf {
@@ -21,7 +24,7 @@ public:
   using Params = typename Law::Params;
   explicit ContactForcePass(const Params& p) : m_params(p) {}
 
-  void compute_pair_forces(const ParticleStore& s, const ForceContext& ctx) override {
+  void compute_pair_forces(ParticleStore& s, const ForceContext& ctx) override {
     pair_pass(s, ctx);
   }
   void reduce_forces(ParticleStore& s, const ForceContext& ctx) override { reduce(s, ctx); }
@@ -29,6 +32,7 @@ public:
   void carry_history(const PairList& old_pairs, const WallList& old_walls,
                      const PairList& new_pairs, const WallList& new_walls,
                      const std::vector<std::uint32_t>& new_to_old) override {
+    m_touching.clear(); // the buffer slots are renumbered
     if constexpr (H > 0) {
       m_pair_history = carry_pairs(old_pairs, new_pairs, new_to_old);
       if constexpr (Walls) m_wall_history = carry_walls(old_walls, new_walls, new_to_old);
@@ -50,13 +54,16 @@ public:
   std::size_t history_bytes() const override {
     return (m_pair_history.capacity() + m_wall_history.capacity()) * sizeof(double);
   }
-  std::size_t buffer_bytes() const override { return m_buffer.capacity() * sizeof(double); }
+  std::size_t buffer_bytes() const override {
+    return m_buffer.capacity() * sizeof(double) + m_touching.capacity();
+  }
 
   void write_history(std::ostream& out) const override {
     write_vector(out, m_pair_history);
     write_vector(out, m_wall_history);
   }
   void read_history(std::istream& in) override {
+    m_touching.clear();
     read_vector(in, m_pair_history);
     read_vector(in, m_wall_history);
   }
@@ -69,90 +76,188 @@ private:
   static constexpr int kRoll = Law::has_tangential ? 7 : 3;
   static constexpr int B = 3 + (Law::has_tangential ? 4 : 0) + (Law::has_rolling ? 3 : 0);
 
-  void pair_pass(const ParticleStore& s, const ForceContext& ctx) {
+  // Stage 1a for one pair, without a branch on the outcome (a coin toss in a
+  // dense packing): its geometry goes into the block at `count`, which
+  // advances only if the pair touches. touching[k] says whether pair k touched
+  // at its last step: a contact that broke zeroes its buffer slot and forgets
+  // its history; a pair that stays apart touches neither (both stay zero).
+  static int test_pair(const ParticleStore& s, std::uint32_t i, std::uint32_t j, double dx,
+                       double dy, std::uint32_t k, double* __restrict buffer,
+                       double* __restrict history, std::uint8_t* __restrict touching, int count,
+                       const PairLanes<Law>& b) {
+    const double dz = s.z[i] - s.z[j];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double sum_r = s.radius[i] + s.radius[j];
+    const bool touches = rsq < sum_r * sum_r;
+    if (touching[k] && !touches) { // rare: the contact just broke
+      for (int q = 0; q < B; ++q)
+        buffer[std::size_t(k) * B + q] = 0.0;
+      for (int q = 0; q < H; ++q)
+        history[std::size_t(k) * H + q] = 0.0;
+    }
+    touching[k] = touches;
+    b.dx[count] = dx;
+    b.dy[count] = dy;
+    b.dz[count] = dz;
+    b.rsq[count] = rsq;
+    b.sum_r[count] = sum_r;
+    b.entry[count] = k;
+    return count + touches;
+  }
+
+  // Stage 1b for a contact found by test_pair: the kinematics and history.
+  static void gather(const ParticleStore& s, std::uint32_t i, std::uint32_t j, int c,
+                     const double* __restrict history, const PairLanes<Law>& b) {
+    b.vrx[c] = s.vx[i] - s.vx[j];
+    b.vry[c] = s.vy[i] - s.vy[j];
+    b.vrz[c] = s.vz[i] - s.vz[j];
+    b.inv_mass_sum[c] = s.inv_mass[i] + s.inv_mass[j];
+    if constexpr (Law::has_tangential) {
+      const double ri = s.radius[i], rj = s.radius[j];
+      b.sx[c] = ri * s.wx[i] + rj * s.wx[j];
+      b.sy[c] = ri * s.wy[i] + rj * s.wy[j];
+      b.sz[c] = ri * s.wz[i] + rj * s.wz[j];
+    }
+    if constexpr (Law::has_rolling) {
+      b.wrx[c] = s.wx[i] - s.wx[j];
+      b.wry[c] = s.wy[i] - s.wy[j];
+      b.wrz[c] = s.wz[i] - s.wz[j];
+      b.r_lo[c] = s.radius[i];
+      b.r_hi[c] = s.radius[j];
+      b.inv_inertia_sum[c] = s.inv_inertia[i] + s.inv_inertia[j];
+    }
+    if constexpr (H > 0)
+      for (int q = 0; q < H; ++q)
+        b.history[q][c] = history[std::size_t(b.entry[c]) * H + q];
+  }
+
+  // A grain's force [N] and, if the law makes any, torque [N m].
+  static void store_load(ParticleStore& s, std::size_t i, double fx, double fy, double fz,
+                         double tx, double ty, double tz) {
+    s.fx[i] = fx;
+    s.fy[i] = fy;
+    s.fz[i] = fz;
+    if constexpr (Law::produces_torque) {
+      s.tx[i] = tx;
+      s.ty[i] = ty;
+      s.tz[i] = tz;
+    }
+  }
+
+  // Stages 2 and 3: the law over the block; each contact's results to its
+  // buffer slot and its history home; then each row's grain starts its load:
+  // its weight plus the pairs of its row, in row order (the reduction adds the
+  // pairs in which it is the partner, and its walls).
+  void flush(ParticleStore& s, PairBlock<Law>& b, int count, double* __restrict buffer,
+             double* __restrict history, const Vec3& gravity, double dt) const {
+    b.count = count;
+    evaluate_block<Law>(b, m_params, dt);
+    for (int c = 0; c < count; ++c) {
+      const std::size_t k = b.entry[c];
+      double* slot = buffer + k * B;
+      slot[0] = b.fx[c];
+      slot[1] = b.fy[c];
+      slot[2] = b.fz[c];
+      if constexpr (Law::has_tangential) {
+        slot[3] = b.gx[c];
+        slot[4] = b.gy[c];
+        slot[5] = b.gz[c];
+        slot[kLever] = 0.5 * b.delta[c];
+      }
+      if constexpr (Law::has_rolling) {
+        slot[kRoll] = b.rx[c];
+        slot[kRoll + 1] = b.ry[c];
+        slot[kRoll + 2] = b.rz[c];
+      }
+      for (int q = 0; q < H; ++q)
+        history[k * H + q] = b.history[q][c];
+    }
+    int c = 0;
+    for (int r = 0; r < b.rows; ++r) {
+      const std::uint32_t i = b.row[r];
+      const double m = s.mass[i], ri = s.radius[i];
+      double fx = m * gravity.x(), fy = m * gravity.y(), fz = m * gravity.z(); // weight [N]
+      double tx = 0, ty = 0, tz = 0;
+      for (; c < static_cast<int>(b.row_end[r]); ++c) {
+        fx += b.fx[c];
+        fy += b.fy[c];
+        fz += b.fz[c];
+        if constexpr (Law::has_tangential) {
+          const double lever = ri - 0.5 * b.delta[c]; // [m]
+          tx -= lever * b.gx[c];
+          ty -= lever * b.gy[c];
+          tz -= lever * b.gz[c];
+        }
+        if constexpr (Law::has_rolling) {
+          tx += b.rx[c];
+          ty += b.ry[c];
+          tz += b.rz[c];
+        }
+      }
+      store_load(s, i, fx, fy, fz, tx, ty, tz);
+    }
+    b.rows = 0;
+  }
+
+  void pair_pass(ParticleStore& s, const ForceContext& ctx) {
     const PairList& pl = *ctx.pairs;
     const std::size_t n = s.size();
     m_buffer.resize(pl.pairs() * B);
     if constexpr (H > 0) m_pair_history.resize(pl.pairs() * H, 0.0);
+    // After a rebuild or a restart every slot may hold anything: all "touching",
+    // so the first pass zeroes the slots of the pairs apart.
+    if (m_touching.size() != pl.pairs()) m_touching.assign(pl.pairs(), 1);
     const double lx = ctx.box.length_x(), ly = ctx.box.length_y();
     const double dt = ctx.dt;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = s.x[i], yi = s.y[i], zi = s.z[i], ri = s.radius[i];
-      for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-        const std::uint32_t j = pl.partner[k];
-        double dx = xi - s.x[j], dy = yi - s.y[j];
-        if constexpr (Periodic) {
-          dx += pl.shift_x[k] * lx;
-          dy += pl.shift_y[k] * ly;
+    double* buffer = m_buffer.data();
+    double* history = m_pair_history.data();
+    std::uint8_t* touching = m_touching.data();
+    const int threads = n >= kParallelMin ? omp_get_max_threads() : 1;
+    while (static_cast<int>(m_blocks.size()) < threads)
+      m_blocks.push_back(std::make_unique<PairBlock<Law>>(kBlockContacts));
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+      // Each thread takes one contiguous range of rows (the static schedule).
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+      const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+      std::unique_ptr<PairBlock<Law>>& block = m_blocks[t];
+      int count = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
+        const int row_length = static_cast<int>(row_end - row_begin);
+        if (count + row_length > block->capacity || block->rows == block->capacity) {
+          flush(s, *block, count, buffer, history, ctx.gravity, dt);
+          count = 0;
+          if (row_length > block->capacity) // a big grain among small ones
+            block = std::make_unique<PairBlock<Law>>(row_length);
         }
-        const double dz = zi - s.z[j];
-        const double rsq = dx * dx + dy * dy + dz * dz;
-        const double sum_r = ri + s.radius[j];
-        double* b = &m_buffer[std::size_t(k) * B];
-        double* h = nullptr;
-        if constexpr (H > 0) h = &m_pair_history[std::size_t(k) * H];
-        if (rsq >= sum_r * sum_r) {
-          for (int q = 0; q < B; ++q)
-            b[q] = 0.0;
-          if constexpr (H > 0)
-            for (int q = 0; q < H; ++q)
-              h[q] = 0.0; // a broken contact forgets its history
-          continue;
+        const PairLanes<Law> lanes(*block);
+        const std::uint32_t row = static_cast<std::uint32_t>(i);
+        const double xi = s.x[i], yi = s.y[i];
+        const int first = count;
+        for (std::uint32_t k = row_begin; k < row_end; ++k) {
+          const std::uint32_t j = pl.partner[k];
+          double dx = xi - s.x[j], dy = yi - s.y[j];
+          if constexpr (Periodic) {
+            dx += pl.shift_x[k] * lx;
+            dy += pl.shift_y[k] * ly;
+          }
+          count = test_pair(s, row, j, dx, dy, k, buffer, history, touching, count, lanes);
         }
-        const double r = std::sqrt(rsq);
-        const double rinv = 1.0 / r;
-        ContactGeom g;
-        g.nx = dx * rinv;
-        g.ny = dy * rinv;
-        g.nz = dz * rinv;
-        g.delta = sum_r - r;
-        const double vrx = s.vx[i] - s.vx[j], vry = s.vy[i] - s.vy[j], vrz = s.vz[i] - s.vz[j];
-        g.vn = vrx * g.nx + vry * g.ny + vrz * g.nz;
-        g.m_eff = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);
-        g.dt = dt;
-        if constexpr (Law::has_tangential) {
-          // Surface velocity of i relative to j at the contact point:
-          // v_rel - v_n n + n x (R_i w_i + R_j w_j) (both radii, not the lever arms).
-          const double rj = s.radius[j];
-          const double sx = ri * s.wx[i] + rj * s.wx[j];
-          const double sy = ri * s.wy[i] + rj * s.wy[j];
-          const double sz = ri * s.wz[i] + rj * s.wz[j];
-          g.vtx = vrx - g.vn * g.nx + (g.ny * sz - g.nz * sy);
-          g.vty = vry - g.vn * g.ny + (g.nz * sx - g.nx * sz);
-          g.vtz = vrz - g.vn * g.nz + (g.nx * sy - g.ny * sx);
-        }
-        if constexpr (Law::has_rolling) {
-          g.wrx = s.wx[i] - s.wx[j];
-          g.wry = s.wy[i] - s.wy[j];
-          g.wrz = s.wz[i] - s.wz[j];
-          g.r_eff = ri * s.radius[j] / (ri + s.radius[j]);
-          g.inv_inertia_sum = s.inv_inertia[i] + s.inv_inertia[j];
-        }
-        ContactForce f;
-        Law::evaluate(g, m_params, h, f);
-        b[0] = f.fx;
-        b[1] = f.fy;
-        b[2] = f.fz;
-        if constexpr (Law::has_tangential) {
-          b[3] = f.gx;
-          b[4] = f.gy;
-          b[5] = f.gz;
-          b[kLever] = 0.5 * g.delta;
-        }
-        if constexpr (Law::has_rolling) {
-          b[kRoll] = f.rx;
-          b[kRoll + 1] = f.ry;
-          b[kRoll + 2] = f.rz;
-        }
+        for (int c = first; c < count; ++c)
+          gather(s, row, pl.partner[block->entry[c]], c, history, lanes);
+        block->row[block->rows] = row;
+        block->row_end[block->rows] = static_cast<std::uint32_t>(count);
+        ++block->rows;
       }
+      flush(s, *block, count, buffer, history, ctx.gravity, dt);
     }
   }
 
   void reduce(ParticleStore& s, const ForceContext& ctx) {
     const PairList& pl = *ctx.pairs;
     const std::size_t n = s.size();
-    const double gx = ctx.gravity.x(), gy = ctx.gravity.y(), gz = ctx.gravity.z();
     if constexpr (Walls && H > 0) m_wall_history.resize(ctx.walls->candidates() * H, 0.0);
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
@@ -161,27 +266,19 @@ private:
         if constexpr (Law::produces_torque) s.tx[i] = s.ty[i] = s.tz[i] = 0.0;
         continue;
       }
-      const double m = s.mass[i], ri = s.radius[i];
-      double fx = m * gx, fy = m * gy, fz = m * gz; // weight [N]
+      // The pair pass left the weight plus the row's own pairs.
+      const double ri = s.radius[i];
+      double fx = s.fx[i], fy = s.fy[i], fz = s.fz[i];
       double tx = 0, ty = 0, tz = 0;
-      for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-        const double* b = &m_buffer[std::size_t(k) * B];
-        fx += b[0];
-        fy += b[1];
-        fz += b[2];
-        if constexpr (Law::has_tangential) {
-          const double lever = ri - b[kLever]; // [m]
-          tx -= lever * b[3];
-          ty -= lever * b[4];
-          tz -= lever * b[5];
-        }
-        if constexpr (Law::has_rolling) {
-          tx += b[kRoll];
-          ty += b[kRoll + 1];
-          tz += b[kRoll + 2];
-        }
+      if constexpr (Law::produces_torque) {
+        tx = s.tx[i];
+        ty = s.ty[i];
+        tz = s.tz[i];
       }
       for (std::uint32_t q = pl.rev_start[i]; q < pl.rev_start[i + 1]; ++q) {
+        // A pair apart has a zero slot: skip it rather than fetch its line
+        // (the reverse slots are scattered over the buffer).
+        if (!m_touching[pl.rev_pair[q]]) continue;
         const double* b = &m_buffer[std::size_t(pl.rev_pair[q]) * B];
         fx -= b[0];
         fy -= b[1];
@@ -200,14 +297,7 @@ private:
         }
       }
       if constexpr (Walls) wall_contacts(s, ctx, i, fx, fy, fz, tx, ty, tz);
-      s.fx[i] = fx;
-      s.fy[i] = fy;
-      s.fz[i] = fz;
-      if constexpr (Law::produces_torque) {
-        s.tx[i] = tx;
-        s.ty[i] = ty;
-        s.tz[i] = tz;
-      }
+      store_load(s, i, fx, fy, fz, tx, ty, tz);
     }
   }
 
@@ -319,8 +409,11 @@ private:
     return fresh;
   }
 
+  static constexpr int kBlockContacts = 256;
   Params m_params;
   std::vector<double> m_buffer;
+  std::vector<std::uint8_t> m_touching; // per pair: touched at the last pass (or unknown)
+  std::vector<std::unique_ptr<PairBlock<Law>>> m_blocks; // one per thread
   std::vector<double> m_pair_history;
   std::vector<double> m_wall_history;
 };

@@ -34,7 +34,7 @@ public:
     compute_pair_forces(store, ctx);
     reduce_forces(store, ctx);
   }
-  virtual void compute_pair_forces(const ParticleStore& store, const ForceContext& ctx) = 0;
+  virtual void compute_pair_forces(ParticleStore& store, const ForceContext& ctx) = 0;
   virtual void reduce_forces(ParticleStore& store, const ForceContext& ctx) = 0;
   // After a neighbour rebuild: carries the history of each contact present in
   // both lists. new_to_old maps new particle indices to those of the old lists.

@@ -25,12 +25,12 @@ struct TangentialCoulombViscous {
     ftz = -c_t * g.vtz;
     const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
     const double cap = p.mu * std::fabs(fn);
-    if (ft2 > cap * cap) {
-      const double scale = cap / std::sqrt(ft2);
-      ftx *= scale;
-      fty *= scale;
-      ftz *= scale;
-    }
+    // A select, not a branch, so the law vectorises.
+    const bool slip = ft2 > cap * cap;
+    const double scale = cap / std::sqrt(slip ? ft2 : 1.0);
+    ftx = slip ? ftx * scale : ftx;
+    fty = slip ? fty * scale : fty;
+    ftz = slip ? ftz * scale : ftz;
   }
 };
 

@@ -35,18 +35,20 @@ struct TangentialCundallStrack {
     ftz = -(p.k_t * xi[2] + c_t * g.vtz);
     const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
     const double cap = p.mu * std::fabs(fn);
-    if (ft2 > cap * cap) {
-      if (ft2 > 0) {
-        const double scale = cap / std::sqrt(ft2);
-        const double damp = c_t / p.k_t; // [s]
-        xi[0] = scale * (xi[0] + damp * g.vtx) - damp * g.vtx;
-        xi[1] = scale * (xi[1] + damp * g.vty) - damp * g.vty;
-        xi[2] = scale * (xi[2] + damp * g.vtz) - damp * g.vtz;
-        ftx *= scale;
-        fty *= scale;
-        ftz *= scale;
-      }
-    }
+    // Written as selects, not a branch, so the law vectorises; the sticking
+    // path keeps xi and F_t exactly as computed above.
+    const bool slip = ft2 > cap * cap; // then also ft2 > 0
+    const double scale = cap / std::sqrt(slip ? ft2 : 1.0);
+    const double damp = c_t / p.k_t; // [s]
+    const double x0 = scale * (xi[0] + damp * g.vtx) - damp * g.vtx;
+    const double x1 = scale * (xi[1] + damp * g.vty) - damp * g.vty;
+    const double x2 = scale * (xi[2] + damp * g.vtz) - damp * g.vtz;
+    xi[0] = slip ? x0 : xi[0];
+    xi[1] = slip ? x1 : xi[1];
+    xi[2] = slip ? x2 : xi[2];
+    ftx = slip ? ftx * scale : ftx;
+    fty = slip ? fty * scale : fty;
+    ftz = slip ? ftz * scale : ftz;
   }
 };
 

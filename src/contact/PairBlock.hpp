@@ -1,0 +1,154 @@
+#pragma once
+// A block of pair contacts in structure-of-arrays form, so the contact law runs
+// as one SIMD loop over contacts (design.md, "Hot loops").
+//
+// The pair pass works in three stages per block of rows: it gathers every
+// touching pair's differences (positions, velocities, surface velocities) and
+// history into the block (scalar loads); evaluate_block runs the law over the
+// block with contiguous loads and stores only, which the compiler vectorises;
+// then each contact's force goes to its slot of the per-pair buffer, and each
+// row's grain sums its own contacts. The law's operations are the same IEEE operations in every
+// lane and in the scalar tail, and FP contraction is off (CMakeLists.txt), so the result does not
+// depend on the vector width.
+#include "contact/ContactGeom.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace hf {
+
+template <class Law> struct PairBlock {
+  static constexpr int H = Law::history_size;
+  explicit PairBlock(int capacity_) : capacity(capacity_) {
+    for (auto* a : {&dx, &dy, &dz, &rsq, &sum_r, &vrx, &vry, &vrz, &inv_mass_sum, &fx, &fy, &fz})
+      a->resize(capacity);
+    if constexpr (Law::has_tangential)
+      for (auto* a : {&sx, &sy, &sz, &gx, &gy, &gz, &delta})
+        a->resize(capacity);
+    if constexpr (Law::has_rolling)
+      for (auto* a : {&wrx, &wry, &wrz, &r_lo, &r_hi, &inv_inertia_sum, &rx, &ry, &rz})
+        a->resize(capacity);
+    for (auto& a : history)
+      a.resize(capacity);
+    entry.resize(capacity);
+    row.resize(capacity);
+    row_end.resize(capacity);
+  }
+  int capacity;
+  int count = 0;
+  // Stage 1 inputs for the pair (i, j) of the half list, i = lo < j = hi.
+  std::vector<double> dx, dy, dz;             // x_lo - x_hi [m]
+  std::vector<double> rsq;                    // |x_lo - x_hi|^2 [m^2]
+  std::vector<double> sum_r;                  // R_lo + R_hi [m]
+  std::vector<double> vrx, vry, vrz;          // v_lo - v_hi [m/s]
+  std::vector<double> sx, sy, sz;             // R_lo w_lo + R_hi w_hi [m/s], tangential role only
+  std::vector<double> inv_mass_sum;           // 1/m_lo + 1/m_hi [1/kg]
+  std::vector<double> wrx, wry, wrz;          // w_lo - w_hi [rad/s], rolling role only
+  std::vector<double> r_lo, r_hi;             // radii [m], rolling role only
+  std::vector<double> inv_inertia_sum;        // 1/I_lo + 1/I_hi [1/(kg m^2)], rolling role only
+  std::vector<double> history[H > 0 ? H : 1]; // in and out
+  // Stage 2 outputs: force on lo [N], n x F_t [N], overlap [m], rolling torque on lo [N m].
+  std::vector<double> fx, fy, fz;
+  std::vector<double> gx, gy, gz;
+  std::vector<double> delta;
+  std::vector<double> rx, ry, rz;
+  std::vector<std::uint32_t> entry; // the contact's pair in the list (its buffer and history)
+  // The rows gathered: row[r]'s contacts are [row_end[r-1], row_end[r]).
+  int rows = 0;
+  std::vector<std::uint32_t> row, row_end;
+};
+
+// Raw pointers into a block for the gather stage, so the compiler keeps them
+// in registers (stores through them cannot alias a pointer or the count).
+template <class Law> struct PairLanes {
+  static constexpr int H = Law::history_size;
+  explicit PairLanes(PairBlock<Law>& b)
+      : dx(b.dx.data()), dy(b.dy.data()), dz(b.dz.data()), rsq(b.rsq.data()), sum_r(b.sum_r.data()),
+        vrx(b.vrx.data()), vry(b.vry.data()), vrz(b.vrz.data()), sx(b.sx.data()), sy(b.sy.data()),
+        sz(b.sz.data()), inv_mass_sum(b.inv_mass_sum.data()), wrx(b.wrx.data()), wry(b.wry.data()),
+        wrz(b.wrz.data()), r_lo(b.r_lo.data()), r_hi(b.r_hi.data()),
+        inv_inertia_sum(b.inv_inertia_sum.data()), entry(b.entry.data()) {
+    for (int q = 0; q < H; ++q)
+      history[q] = b.history[q].data();
+  }
+  double* __restrict dx, * __restrict dy, * __restrict dz, * __restrict rsq, * __restrict sum_r;
+  double* __restrict vrx, * __restrict vry, * __restrict vrz;
+  double* __restrict sx, * __restrict sy, * __restrict sz, * __restrict inv_mass_sum;
+  double* __restrict wrx, * __restrict wry, * __restrict wrz;
+  double* __restrict r_lo, * __restrict r_hi, * __restrict inv_inertia_sum;
+  std::uint32_t* __restrict entry;
+  double* __restrict history[H > 0 ? H : 1];
+};
+
+// Stage 2: the law over every contact of the block (all of them touch).
+template <class Law>
+void evaluate_block(PairBlock<Law>& b, const typename Law::Params& params, double dt) {
+  constexpr int H = Law::history_size;
+  const int count = b.count;
+  double* __restrict hist[H > 0 ? H : 1];
+  for (int q = 0; q < H; ++q)
+    hist[q] = b.history[q].data();
+  const double* __restrict dx = b.dx.data(), * __restrict dy = b.dy.data(), * __restrict dz = b.dz.data();
+  const double* __restrict rsq = b.rsq.data(), * __restrict sum_r = b.sum_r.data();
+  const double *__restrict vrx = b.vrx.data(), *__restrict vry = b.vry.data(), *__restrict vrz = b.vrz.data();
+  const double* __restrict sx = b.sx.data(), * __restrict sy = b.sy.data(), * __restrict sz = b.sz.data();
+  const double* __restrict ims = b.inv_mass_sum.data();
+  const double *__restrict wrx = b.wrx.data(), *__restrict wry = b.wry.data(), *__restrict wrz = b.wrz.data();
+  const double* __restrict rlo = b.r_lo.data(), * __restrict rhi = b.r_hi.data();
+  const double* __restrict iis = b.inv_inertia_sum.data();
+  double* __restrict fx = b.fx.data(), * __restrict fy = b.fy.data(), * __restrict fz = b.fz.data();
+  double* __restrict gx = b.gx.data(), * __restrict gy = b.gy.data(), * __restrict gz = b.gz.data();
+  double* __restrict dl = b.delta.data();
+  double* __restrict rx = b.rx.data(), * __restrict ry = b.ry.data(), * __restrict rz = b.rz.data();
+#pragma GCC ivdep
+  for (int c = 0; c < count; ++c) {
+    const double r = std::sqrt(rsq[c]);
+    const double rinv = 1.0 / r;
+    ContactGeom g;
+    g.nx = dx[c] * rinv;
+    g.ny = dy[c] * rinv;
+    g.nz = dz[c] * rinv;
+    g.delta = sum_r[c] - r;
+    g.vn = vrx[c] * g.nx + vry[c] * g.ny + vrz[c] * g.nz;
+    g.m_eff = 1.0 / ims[c];
+    g.dt = dt;
+    if constexpr (Law::has_tangential) {
+      // Surface velocity of lo relative to hi at the contact point:
+      // v_rel - v_n n + n x (R_lo w_lo + R_hi w_hi) (both radii, not the lever arms).
+      g.vtx = vrx[c] - g.vn * g.nx + (g.ny * sz[c] - g.nz * sy[c]);
+      g.vty = vry[c] - g.vn * g.ny + (g.nz * sx[c] - g.nx * sz[c]);
+      g.vtz = vrz[c] - g.vn * g.nz + (g.nx * sy[c] - g.ny * sx[c]);
+    }
+    if constexpr (Law::has_rolling) {
+      g.wrx = wrx[c];
+      g.wry = wry[c];
+      g.wrz = wrz[c];
+      g.r_eff = rlo[c] * rhi[c] / (rlo[c] + rhi[c]);
+      g.inv_inertia_sum = iis[c];
+    }
+    double h[H > 0 ? H : 1];
+    for (int q = 0; q < H; ++q)
+      h[q] = hist[q][c];
+    ContactForce f;
+    Law::evaluate(g, params, h, f);
+    for (int q = 0; q < H; ++q)
+      hist[q][c] = h[q];
+    fx[c] = f.fx;
+    fy[c] = f.fy;
+    fz[c] = f.fz;
+    if constexpr (Law::has_tangential) {
+      gx[c] = f.gx;
+      gy[c] = f.gy;
+      gz[c] = f.gz;
+      dl[c] = g.delta;
+    }
+    if constexpr (Law::has_rolling) {
+      rx[c] = f.rx;
+      ry[c] = f.ry;
+      rz[c] = f.rz;
+    }
+  }
+}
+
+} // namespace hf
