@@ -202,6 +202,8 @@ private:
   void pair_pass(ParticleStore& s, const ForceContext& ctx) {
     const PairList& pl = *ctx.pairs;
     const std::size_t n = s.size();
+    // Grown by 1/16 over the need, not doubled as resize would (memory per grain).
+    if (m_buffer.capacity() < pl.pairs() * B) m_buffer.reserve(pl.pairs() * B * 17 / 16);
     m_buffer.resize(pl.pairs() * B);
     if constexpr (H > 0) m_pair_history.resize(pl.pairs() * H, 0.0);
     // After a rebuild or a restart every slot may hold anything: all "touching",
