@@ -224,6 +224,7 @@ private:
       const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
       const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
       std::unique_ptr<PairBlock<Law>>& block = m_blocks[t];
+      PairLanes<Law> lanes(*block);
       int count = 0;
       for (std::size_t i = begin; i < end; ++i) {
         const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
@@ -231,10 +232,11 @@ private:
         if (count + row_length > block->capacity || block->rows == block->capacity) {
           flush(s, *block, count, buffer, history, ctx.gravity, dt);
           count = 0;
-          if (row_length > block->capacity) // a big grain among small ones
+          if (row_length > block->capacity) { // a big grain among small ones
             block = std::make_unique<PairBlock<Law>>(row_length);
+            lanes = PairLanes<Law>(*block);
+          }
         }
-        const PairLanes<Law> lanes(*block);
         const std::uint32_t row = static_cast<std::uint32_t>(i);
         const double xi = s.x[i], yi = s.y[i];
         const int first = count;

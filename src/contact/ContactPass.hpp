@@ -29,7 +29,8 @@ public:
   virtual ~ContactPass() = default;
   // Sets every particle's force and torque: gravity, pair contacts, wall
   // contacts. Two passes, timed apart by the step profile: each pair's force
-  // into a per-pair buffer, then each particle's sum (with its walls).
+  // into a per-pair buffer and each particle's weight plus its own row, then
+  // each particle's reverse row and walls.
   void compute(ParticleStore& store, const ForceContext& ctx) {
     compute_pair_forces(store, ctx);
     reduce_forces(store, ctx);
