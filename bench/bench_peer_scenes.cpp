@@ -153,16 +153,6 @@ std::unique_ptr<Simulation> make_scene(const std::string& scene, const std::vect
   return std::make_unique<Simulation>(std::move(setup));
 }
 
-double kinetic_energy(const ParticleStore& s) { // translational + rotational [J]
-  double ke = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const double inertia = s.inv_inertia[i] > 0 ? 1.0 / s.inv_inertia[i] : 0.0;
-    ke += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]) +
-          0.5 * inertia * (s.wx[i] * s.wx[i] + s.wy[i] * s.wy[i] + s.wz[i] * s.wz[i]);
-  }
-  return ke;
-}
-
 double mean_vx_free(const ParticleStore& s) { // [m/s]
   double sum = 0;
   std::size_t n = 0;

@@ -10,11 +10,9 @@ EnergyBalance energy_balance(const Simulation& sim, double k_n) {
   const ParticleStore& s = sim.particles();
   const Vec3& g = sim.gravity();
   EnergyBalance e;
+  e.kinetic = kinetic_energy(s);
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s.state[i] != ParticleState::free) continue;
-    const double inertia = s.inv_inertia[i] > 0 ? 1.0 / s.inv_inertia[i] : 0.0;
-    e.kinetic += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]) +
-                 0.5 * inertia * (s.wx[i] * s.wx[i] + s.wy[i] * s.wy[i] + s.wz[i] * s.wz[i]);
     // U = -m g . x
     e.gravitational -= s.mass[i] * (g.x() * s.x[i] + g.y() * s.y[i] + g.z() * s.z[i]);
     for (const Plane& w : sim.walls()) {

@@ -1,10 +1,15 @@
 #pragma once
 // The pair and wall force loops, written once for every contact law.
 //
-// Determinism (design.md, "Hot loops"): each pair's force is computed once
-// (in blocks, by the SIMD loop of contact/PairBlock.hpp) into a per-pair buffer; then every
-// particle sums its own contacts in a fixed order (its row, then its reverse row, then its walls).
-// No atomics, and the result is bit-identical for any number of threads.
+// Determinism (design.md, "Hot loops"): the rows of the half pair list are cut
+// into groups of a fixed size that depends on the particle count only, never on
+// the thread count. A thread takes a whole group and computes its pairs in list
+// order (in blocks, by the SIMD loop of contact/PairBlock.hpp), adding each
+// force to both grains at once when the partner is in the group too. A pair
+// whose partner lies in a later group writes its force to a buffer slot
+// instead, and the reduction adds those slots to the partner in row order,
+// then its walls. So every grain's sum has one fixed order: no atomics, and
+// the result is bit-identical for any number of threads.
 #include "contact/ContactLaw.hpp"
 #include "contact/ContactPass.hpp"
 #include "contact/PairBlock.hpp"
@@ -32,13 +37,14 @@ public:
   void carry_history(const PairList& old_pairs, const WallList& old_walls,
                      const PairList& new_pairs, const WallList& new_walls,
                      const std::vector<std::uint32_t>& new_to_old) override {
-    m_touching.clear(); // the buffer slots are renumbered
+    m_indexed = false; // the pairs and their buffer slots are renumbered
     if constexpr (H > 0) {
       m_pair_history = carry_pairs(old_pairs, new_pairs, new_to_old);
       if constexpr (Walls) m_wall_history = carry_walls(old_walls, new_walls, new_to_old);
     }
   }
 
+  const RowSplit& row_split() const override { return m_rows; }
   std::string law_name() const override { return Law::name(); }
   std::vector<std::string> passes() const override {
     std::vector<std::string> out;
@@ -55,7 +61,10 @@ public:
     return (m_pair_history.capacity() + m_wall_history.capacity()) * sizeof(double);
   }
   std::size_t buffer_bytes() const override {
-    return m_buffer.capacity() * sizeof(double) + m_touching.capacity();
+    return m_buffer.capacity() * sizeof(double) + m_touching.capacity() +
+           (m_cross_rev.capacity() + m_cross_rev_start.capacity() +
+            m_group_cross_start.capacity()) *
+               sizeof(std::uint32_t);
   }
 
   void write_history(std::ostream& out) const override {
@@ -63,7 +72,7 @@ public:
     write_vector(out, m_wall_history);
   }
   void read_history(std::istream& in) override {
-    m_touching.clear();
+    m_indexed = false;
     read_vector(in, m_pair_history);
     read_vector(in, m_wall_history);
   }
@@ -79,19 +88,25 @@ private:
   // Stage 1a for one pair, without a branch on the outcome (a coin toss in a
   // dense packing): its geometry goes into the block at `count`, which
   // advances only if the pair touches. touching[k] says whether pair k touched
-  // at its last step: a contact that broke zeroes its buffer slot and forgets
-  // its history; a pair that stays apart touches neither (both stay zero).
+  // at its last step: a contact that broke forgets its history (and zeroes its
+  // buffer slot, if it has one); a pair that stays apart writes nothing. A
+  // pair whose partner is in a later group (j >= group_end) takes the next
+  // buffer slot, `cross`.
   static int test_pair(const ParticleStore& s, std::uint32_t i, std::uint32_t j, double dx,
-                       double dy, std::uint32_t k, double* __restrict buffer,
-                       double* __restrict history, std::uint8_t* __restrict touching, int count,
-                       const PairLanes<Law>& b) {
+                       double dy, std::uint32_t k, std::uint32_t group_end, std::uint32_t& cross,
+                       double* __restrict buffer, double* __restrict history,
+                       std::uint8_t* __restrict touching, int count, const PairLanes<Law>& b) {
     const double dz = s.z[i] - s.z[j];
     const double rsq = dx * dx + dy * dy + dz * dz;
     const double sum_r = s.radius[i] + s.radius[j];
     const bool touches = rsq < sum_r * sum_r;
+    const bool is_cross = j >= group_end;
+    const std::uint32_t slot = is_cross ? cross : kInGroup;
+    cross += is_cross;
     if (touching[k] && !touches) { // rare: the contact just broke
-      for (int q = 0; q < B; ++q)
-        buffer[std::size_t(k) * B + q] = 0.0;
+      if (is_cross)
+        for (int q = 0; q < B; ++q)
+          buffer[std::size_t(slot) * B + q] = 0.0;
       for (int q = 0; q < H; ++q)
         history[std::size_t(k) * H + q] = 0.0;
     }
@@ -102,6 +117,8 @@ private:
     b.rsq[count] = rsq;
     b.sum_r[count] = sum_r;
     b.entry[count] = k;
+    b.hi[count] = j;
+    b.slot[count] = slot;
     return count + touches;
   }
 
@@ -144,40 +161,29 @@ private:
     }
   }
 
-  // Stages 2 and 3: the law over the block; each contact's results to its
-  // buffer slot and its history home; then each row's grain starts its load:
-  // its weight plus the pairs of its row, in row order (the reduction adds the
-  // pairs in which it is the partner, and its walls).
+  // Stages 2 and 3: the law over the block, each contact's history home, and
+  // its loads in list order: on the row's grain i (force F, torque
+  // -(R_i - delta/2) n x F_t plus the rolling torque), and the opposite on the
+  // partner j, directly if j is in the group, else through its buffer slot.
+  // n and F_t both change sign for the partner, so n x F_t does not.
   void flush(ParticleStore& s, PairBlock<Law>& b, int count, double* __restrict buffer,
-             double* __restrict history, const Vec3& gravity, double dt) const {
+             double* __restrict history, double dt) const {
     b.count = count;
     evaluate_block<Law>(b, m_params, dt);
-    for (int c = 0; c < count; ++c) {
-      const std::size_t k = b.entry[c];
-      double* slot = buffer + k * B;
-      slot[0] = b.fx[c];
-      slot[1] = b.fy[c];
-      slot[2] = b.fz[c];
-      if constexpr (Law::has_tangential) {
-        slot[3] = b.gx[c];
-        slot[4] = b.gy[c];
-        slot[5] = b.gz[c];
-        slot[kLever] = 0.5 * b.delta[c];
-      }
-      if constexpr (Law::has_rolling) {
-        slot[kRoll] = b.rx[c];
-        slot[kRoll + 1] = b.ry[c];
-        slot[kRoll + 2] = b.rz[c];
-      }
+    for (int c = 0; c < count; ++c)
       for (int q = 0; q < H; ++q)
-        history[k * H + q] = b.history[q][c];
-    }
+        history[std::size_t(b.entry[c]) * H + q] = b.history[q][c];
     int c = 0;
     for (int r = 0; r < b.rows; ++r) {
       const std::uint32_t i = b.row[r];
-      const double m = s.mass[i], ri = s.radius[i];
-      double fx = m * gravity.x(), fy = m * gravity.y(), fz = m * gravity.z(); // weight [N]
+      const double ri = s.radius[i];
+      double fx = s.fx[i], fy = s.fy[i], fz = s.fz[i];
       double tx = 0, ty = 0, tz = 0;
+      if constexpr (Law::produces_torque) {
+        tx = s.tx[i];
+        ty = s.ty[i];
+        tz = s.tz[i];
+      }
       for (; c < static_cast<int>(b.row_end[r]); ++c) {
         fx += b.fx[c];
         fy += b.fy[c];
@@ -193,84 +199,209 @@ private:
           ty += b.ry[c];
           tz += b.rz[c];
         }
+        if (b.slot[c] == kInGroup) {
+          const std::uint32_t j = b.hi[c];
+          s.fx[j] -= b.fx[c];
+          s.fy[j] -= b.fy[c];
+          s.fz[j] -= b.fz[c];
+          if constexpr (Law::has_tangential) {
+            const double lever = s.radius[j] - 0.5 * b.delta[c]; // [m]
+            s.tx[j] -= lever * b.gx[c];
+            s.ty[j] -= lever * b.gy[c];
+            s.tz[j] -= lever * b.gz[c];
+          }
+          if constexpr (Law::has_rolling) {
+            s.tx[j] -= b.rx[c];
+            s.ty[j] -= b.ry[c];
+            s.tz[j] -= b.rz[c];
+          }
+          continue;
+        }
+        double* slot = buffer + std::size_t(b.slot[c]) * B;
+        slot[0] = b.fx[c];
+        slot[1] = b.fy[c];
+        slot[2] = b.fz[c];
+        if constexpr (Law::has_tangential) {
+          slot[3] = b.gx[c];
+          slot[4] = b.gy[c];
+          slot[5] = b.gz[c];
+          slot[kLever] = 0.5 * b.delta[c];
+        }
+        if constexpr (Law::has_rolling) {
+          slot[kRoll] = b.rx[c];
+          slot[kRoll + 1] = b.ry[c];
+          slot[kRoll + 2] = b.rz[c];
+        }
       }
       store_load(s, i, fx, fy, fz, tx, ty, tz);
     }
     b.rows = 0;
   }
 
+  // Rows per group: a function of the particle count only (see the top).
+  static std::size_t group_rows(std::size_t n) {
+    return std::max<std::size_t>(kMinGroupRows, (n + kGroups - 1) / kGroups);
+  }
+
+  // After the lists change: which pairs cross into a later group, their
+  // buffer slots (numbered in list order), and each partner's slots in row order.
+  void index_cross_pairs(const PairList& pl, std::size_t n) {
+    const std::size_t rows = group_rows(n), groups = (n + rows - 1) / rows;
+    m_group_cross_start.assign(groups + 1, 0);
+    m_cross_rev_start.assign(n + 1, 0);
+    std::uint32_t cross = 0;
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::size_t end = std::min(n, (g + 1) * rows);
+      for (std::size_t i = g * rows; i < end; ++i)
+        for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
+          if (pl.partner[k] >= end) {
+            ++cross;
+            ++m_cross_rev_start[pl.partner[k] + 1];
+          }
+      m_group_cross_start[g + 1] = cross;
+    }
+    // Until a pass times them, a group's time is taken as 10 ns per pair.
+    m_group_time.resize(groups);
+    m_group_work.assign(groups + 1, 0);
+    for (std::size_t g = 0; g < groups; ++g) {
+      if (m_group_time[g] == 0)
+        m_group_time[g] =
+            1e-8 * (pl.row_start[std::min(n, (g + 1) * rows)] - pl.row_start[g * rows]);
+      m_group_work[g + 1] = m_group_work[g] + m_group_time[g];
+    }
+    for (std::size_t j = 0; j < n; ++j)
+      m_cross_rev_start[j + 1] += m_cross_rev_start[j];
+    m_cross_rev.resize(cross);
+    std::vector<std::uint32_t> fill(m_cross_rev_start.begin(), m_cross_rev_start.end() - 1);
+    std::uint32_t slot = 0;
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::size_t end = std::min(n, (g + 1) * rows);
+      for (std::size_t i = g * rows; i < end; ++i)
+        for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
+          if (pl.partner[k] >= end) m_cross_rev[fill[pl.partner[k]]++] = slot++;
+    }
+    // Grown by 1/16 over the need, not doubled as resize would (memory per grain).
+    const std::size_t need = std::size_t(cross) * B;
+    if (m_buffer.capacity() < need) m_buffer.reserve(need * 17 / 16);
+    m_buffer.assign(need, 0.0);
+    // Every pair may have touched: the first pass forgets the history of those apart.
+    m_touching.assign(pl.pairs(), 1);
+    m_indexed = true;
+  }
+
   void pair_pass(ParticleStore& s, const ForceContext& ctx) {
     const PairList& pl = *ctx.pairs;
     const std::size_t n = s.size();
-    // Grown by 1/16 over the need, not doubled as resize would (memory per grain).
-    if (m_buffer.capacity() < pl.pairs() * B) m_buffer.reserve(pl.pairs() * B * 17 / 16);
-    m_buffer.resize(pl.pairs() * B);
     if constexpr (H > 0) m_pair_history.resize(pl.pairs() * H, 0.0);
-    // After a rebuild or a restart every slot may hold anything: all "touching",
-    // so the first pass zeroes the slots of the pairs apart.
-    if (m_touching.size() != pl.pairs()) m_touching.assign(pl.pairs(), 1);
+    if (!m_indexed || m_cross_rev_start.size() != n + 1) index_cross_pairs(pl, n);
     const double lx = ctx.box.length_x(), ly = ctx.box.length_y();
     const double dt = ctx.dt;
+    const Vec3 g = ctx.gravity;
     double* buffer = m_buffer.data();
     double* history = m_pair_history.data();
     std::uint8_t* touching = m_touching.data();
-    const int threads = n >= kParallelMin ? omp_get_max_threads() : 1;
+    const std::size_t rows = group_rows(n), groups = (n + rows - 1) / rows;
+    const int threads = RowSplit::threads(n);
     while (static_cast<int>(m_blocks.size()) < threads)
       m_blocks.push_back(std::make_unique<PairBlock<Law>>(kBlockContacts));
+    m_split.resize(std::size_t(threads) + 1);
+    m_rows.first.resize(std::size_t(threads) + 1);
+    for (int t = 0; t <= threads; ++t) {
+      m_split[std::size_t(t)] = group_at_work(std::size_t(t), std::size_t(threads));
+      m_rows.first[std::size_t(t)] = std::min(n, m_split[std::size_t(t)] * rows);
+    }
 #pragma omp parallel num_threads(threads) if (threads > 1)
     {
-      // Each thread takes one contiguous range of rows (the static schedule).
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-      const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-      const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
       std::unique_ptr<PairBlock<Law>>& block = m_blocks[t];
       PairLanes<Law> lanes(*block);
-      int count = 0;
-      for (std::size_t i = begin; i < end; ++i) {
-        const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
-        const int row_length = static_cast<int>(row_end - row_begin);
-        if (count + row_length > block->capacity || block->rows == block->capacity) {
-          flush(s, *block, count, buffer, history, ctx.gravity, dt);
-          count = 0;
-          if (row_length > block->capacity) { // a big grain among small ones
-            block = std::make_unique<PairBlock<Law>>(row_length);
-            lanes = PairLanes<Law>(*block);
+      // Each thread takes a contiguous run of groups, about its share of the
+      // time the groups took at the last passes: mostly the same run from step
+      // to step, so its grains stay in its core's cache.
+      const std::size_t first_group = m_split[t], last_group = m_split[t + 1];
+      for (std::size_t grp = first_group; grp < last_group; ++grp) {
+        const std::size_t begin = grp * rows, end = std::min(n, begin + rows);
+        const std::uint32_t group_end = static_cast<std::uint32_t>(end);
+        for (std::size_t i = begin; i < end; ++i) // each grain's weight first [N]
+          store_load(s, i, s.mass[i] * g.x(), s.mass[i] * g.y(), s.mass[i] * g.z(), 0, 0, 0);
+        const double started = omp_get_wtime();
+        std::uint32_t cross = m_group_cross_start[grp];
+        int count = 0;
+        for (std::size_t i = begin; i < end; ++i) {
+          const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
+          const int row_length = static_cast<int>(row_end - row_begin);
+          if (count + row_length > block->capacity || block->rows == block->capacity) {
+            flush(s, *block, count, buffer, history, dt);
+            count = 0;
+            if (row_length > block->capacity) { // a big grain among small ones
+              block = std::make_unique<PairBlock<Law>>(row_length);
+              lanes = PairLanes<Law>(*block);
+            }
           }
-        }
-        const std::uint32_t row = static_cast<std::uint32_t>(i);
-        const double xi = s.x[i], yi = s.y[i];
-        const int first = count;
-        for (std::uint32_t k = row_begin; k < row_end; ++k) {
-          const std::uint32_t j = pl.partner[k];
-          double dx = xi - s.x[j], dy = yi - s.y[j];
-          if constexpr (Periodic) {
-            dx += pl.shift_x[k] * lx;
-            dy += pl.shift_y[k] * ly;
+          const std::uint32_t row = static_cast<std::uint32_t>(i);
+          const double xi = s.x[i], yi = s.y[i];
+          const int first = count;
+          for (std::uint32_t k = row_begin; k < row_end; ++k) {
+            const std::uint32_t j = pl.partner[k];
+            double dx = xi - s.x[j], dy = yi - s.y[j];
+            if constexpr (Periodic) {
+              dx += pl.shift_x[k] * lx;
+              dy += pl.shift_y[k] * ly;
+            }
+            count = test_pair(s, row, j, dx, dy, k, group_end, cross, buffer, history, touching,
+                              count, lanes);
           }
-          count = test_pair(s, row, j, dx, dy, k, buffer, history, touching, count, lanes);
+          for (int c = first; c < count; ++c)
+            gather(s, row, block->hi[c], c, history, lanes);
+          block->row[block->rows] = row;
+          block->row_end[block->rows] = static_cast<std::uint32_t>(count);
+          ++block->rows;
         }
-        for (int c = first; c < count; ++c)
-          gather(s, row, pl.partner[block->entry[c]], c, history, lanes);
-        block->row[block->rows] = row;
-        block->row_end[block->rows] = static_cast<std::uint32_t>(count);
-        ++block->rows;
+        flush(s, *block, count, buffer, history, dt);
+        // Smoothed, so that one slow step (another process) does not swing the split.
+        m_group_time[grp] = 0.5 * m_group_time[grp] + 0.5 * (omp_get_wtime() - started);
       }
-      flush(s, *block, count, buffer, history, ctx.gravity, dt);
     }
+    for (std::size_t grp = 0; grp < groups; ++grp)
+      m_group_work[grp + 1] = m_group_work[grp] + m_group_time[grp];
+  }
+
+  // The first group of share t of nt: the group boundary nearest to a
+  // fraction t/nt of the groups' time.
+  std::size_t group_at_work(std::size_t t, std::size_t nt) const {
+    const std::size_t groups = m_group_work.size() - 1;
+    if (t == 0) return 0;
+    if (t == nt) return groups;
+    const double target = m_group_work[groups] * static_cast<double>(t) / static_cast<double>(nt);
+    std::size_t g = 1;
+    while (g < groups && m_group_work[g] < target)
+      ++g;
+    const bool lower = target - m_group_work[g - 1] < m_group_work[g] - target;
+    return lower ? g - 1 : g;
   }
 
   void reduce(ParticleStore& s, const ForceContext& ctx) {
-    const PairList& pl = *ctx.pairs;
     const std::size_t n = s.size();
     if constexpr (Walls && H > 0) m_wall_history.resize(ctx.walls->candidates() * H, 0.0);
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
+    const int threads = RowSplit::threads(n);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+      const auto [begin, end] =
+          m_rows.rows(n, std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+      for (std::size_t i = begin; i < end; ++i)
+        reduce_row(s, ctx, i);
+    }
+  }
+
+  // A grain's load: what the pair pass left, plus its cross-group pairs and walls.
+  void reduce_row(ParticleStore& s, const ForceContext& ctx, std::size_t i) {
+    {
       if (s.state[i] == ParticleState::frozen) {
         s.fx[i] = s.fy[i] = s.fz[i] = 0.0;
         if constexpr (Law::produces_torque) s.tx[i] = s.ty[i] = s.tz[i] = 0.0;
-        continue;
+        return;
       }
-      // The pair pass left the weight plus the row's own pairs.
+      // The pair pass left the weight plus the pairs within the grain's group.
       const double ri = s.radius[i];
       double fx = s.fx[i], fy = s.fy[i], fz = s.fz[i];
       double tx = 0, ty = 0, tz = 0;
@@ -279,16 +410,13 @@ private:
         ty = s.ty[i];
         tz = s.tz[i];
       }
-      for (std::uint32_t q = pl.rev_start[i]; q < pl.rev_start[i + 1]; ++q) {
-        // A pair apart has a zero slot: skip it rather than fetch its line
-        // (the reverse slots are scattered over the buffer).
-        if (!m_touching[pl.rev_pair[q]]) continue;
-        const double* b = &m_buffer[std::size_t(pl.rev_pair[q]) * B];
+      // Pairs from earlier groups, in row order (a pair apart has a zero slot).
+      for (std::uint32_t q = m_cross_rev_start[i]; q < m_cross_rev_start[i + 1]; ++q) {
+        const double* b = &m_buffer[std::size_t(m_cross_rev[q]) * B];
         fx -= b[0];
         fy -= b[1];
         fz -= b[2];
         if constexpr (Law::has_tangential) {
-          // n and F_t both change sign for the partner, so n x F_t does not.
           const double lever = ri - b[kLever];
           tx -= lever * b[3];
           ty -= lever * b[4];
@@ -414,8 +542,19 @@ private:
   }
 
   static constexpr int kBlockContacts = 256;
+  static constexpr std::size_t kGroups = 16, kMinGroupRows = 512;
+  static constexpr std::uint32_t kInGroup = std::numeric_limits<std::uint32_t>::max();
   Params m_params;
-  std::vector<double> m_buffer;
+  bool m_indexed = false;                         // the cross-group index fits the lists
+  std::vector<double> m_buffer;                   // B doubles per cross-group pair
+  std::vector<std::uint32_t> m_group_cross_start; // each group's first buffer slot
+  // The split of the groups over the threads follows the time each group took
+  // (it changes which thread computes a group, never a result).
+  std::vector<double> m_group_time; // [s] per pass, smoothed
+  std::vector<double> m_group_work; // m_group_time summed over the groups before g [s]
+  std::vector<std::size_t> m_split; // thread t's groups: [m_split[t], m_split[t+1])
+  RowSplit m_rows;                  // and its rows
+  std::vector<std::uint32_t> m_cross_rev_start, m_cross_rev; // each partner's slots, row order
   std::vector<std::uint8_t> m_touching; // per pair: touched at the last pass (or unknown)
   std::vector<std::unique_ptr<PairBlock<Law>>> m_blocks; // one per thread
   std::vector<double> m_pair_history;

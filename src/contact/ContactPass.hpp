@@ -5,6 +5,7 @@
 #include "core/ParticleStore.hpp"
 #include "core/PeriodicBox.hpp"
 #include "core/Plane.hpp"
+#include "core/RowSplit.hpp"
 #include "core/Vec3.hpp"
 #include "neighbor/NeighborList.hpp"
 
@@ -42,6 +43,9 @@ public:
   virtual void carry_history(const PairList& old_pairs, const WallList& old_walls,
                              const PairList& new_pairs, const WallList& new_walls,
                              const std::vector<std::uint32_t>& new_to_old) = 0;
+  // The rows each thread took in the last pair pass (the per-particle loops
+  // follow it: core/RowSplit.hpp).
+  virtual const RowSplit& row_split() const = 0;
   virtual std::string law_name() const = 0;
   virtual std::vector<std::string> passes() const = 0;
   virtual bool produces_torque() const = 0;

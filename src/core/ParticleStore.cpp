@@ -102,4 +102,15 @@ void ParticleStore::read(std::istream& in) {
     throw std::runtime_error("particle arrays of different lengths");
 }
 
+double kinetic_energy(const ParticleStore& s) {
+  double ke = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.state[i] != ParticleState::free) continue;
+    const double inertia = s.inv_inertia[i] > 0 ? 1.0 / s.inv_inertia[i] : 0.0; // [kg m^2]
+    ke += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]) +
+          0.5 * inertia * (s.wx[i] * s.wx[i] + s.wy[i] * s.wy[i] + s.wz[i] * s.wz[i]);
+  }
+  return ke;
+}
+
 } // namespace hf

@@ -65,4 +65,8 @@ namespace hf {
 // OpenMP team costs more than the work (a two-grain collision would run 3x
 // slower on 2 threads). Results do not depend on it.
 constexpr std::size_t kParallelMin = 1024;
+
+// Kinetic energy of the free grains, translation + rotation [J]:
+// sum of m v^2 / 2 + I w^2 / 2.
+double kinetic_energy(const ParticleStore& s);
 } // namespace hf

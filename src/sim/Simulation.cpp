@@ -2,6 +2,7 @@
 
 #include "core/BinaryIO.hpp"
 #include "core/Sha256.hpp"
+#include "core/Subnormals.hpp"
 #include "integrate/VelocityVerlet.hpp"
 
 #include <algorithm>
@@ -19,6 +20,7 @@ Simulation::Simulation(SimulationSetup setup)
       m_boundaries(std::move(setup.boundaries)), m_boundary_every(setup.boundary_every),
       m_r_max_hint(setup.r_max_hint) {
   m_rotation = m_contact->produces_torque();
+  flush_subnormals();
   rebuild_neighbors();
   compute_forces();
 }
@@ -45,6 +47,9 @@ void Simulation::rebuild_neighbors(std::vector<std::uint32_t> new_to_old) {
   m_grid.bin(m_store, cell, m_box);
   // Spatial sort: particles of one cell become neighbours in memory, so the
   // contact loops read nearby cache lines (counting sort by cell, stable).
+  // (A Z-order curve of the cells halves the pairs between the contact pass's
+  // row groups, but was slower on 2 threads: the threads' boundary is then no
+  // longer one plane, and grains on it cross between the cores' caches.)
   if (m_sort_every > 0 && m_rebuilds % m_sort_every == 0) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<std::uint32_t> order = m_grid.order();
@@ -132,6 +137,7 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::step(std::int64_t n) {
+  flush_subnormals(); // on every thread, each call: whoever drives the steps (core/Subnormals.hpp)
   if (m_profiling)
     step_impl<true>(n);
   else
@@ -157,7 +163,8 @@ template <bool Profile> void Simulation::step_impl(std::int64_t n) {
   Clock::time_point t;
   if constexpr (Profile) t = Clock::now();
   for (std::int64_t k = 0; k < n; ++k) {
-    const double moved = verlet_first_half(m_store, m_dt, m_rotation, m_ref_x, m_ref_y, m_ref_z);
+    const double moved = verlet_first_half(m_store, m_dt, m_rotation, m_ref_x, m_ref_y, m_ref_z,
+                                           m_contact->row_split());
     if (m_walls_moving) advance_walls();
     if constexpr (Profile) m_profile.integrate += lap(t);
     if (moved > trigger || (m_wall_travel > 0 && std::sqrt(moved) + m_wall_travel > 0.5 * m_skin)) {
@@ -172,7 +179,7 @@ template <bool Profile> void Simulation::step_impl(std::int64_t n) {
     if constexpr (Profile) m_profile.pair_forces += lap(t);
     m_contact->reduce_forces(m_store, ctx);
     if constexpr (Profile) m_profile.reduce_walls += lap(t);
-    verlet_second_half(m_store, m_dt, m_rotation);
+    verlet_second_half(m_store, m_dt, m_rotation, m_contact->row_split());
     ++m_step;
     m_time = static_cast<double>(m_step) * m_dt;
     if constexpr (Profile) m_profile.integrate += lap(t);
