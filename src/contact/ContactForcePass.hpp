@@ -62,6 +62,7 @@ public:
   }
   std::size_t buffer_bytes() const override {
     return m_buffer.capacity() * sizeof(double) + m_touching.capacity() +
+           m_kin.capacity() * sizeof(GrainKin) +
            (m_cross_rev.capacity() + m_cross_rev_start.capacity() +
             m_group_cross_start.capacity()) *
                sizeof(std::uint32_t);
@@ -92,13 +93,13 @@ private:
   // buffer slot, if it has one); a pair that stays apart writes nothing. A
   // pair whose partner is in a later group (j >= group_end) takes the next
   // buffer slot, `cross`.
-  static int test_pair(const ParticleStore& s, std::uint32_t i, std::uint32_t j, double dx,
+  static int test_pair(const GrainKin& gi, const GrainKin& gj, std::uint32_t j, double dx,
                        double dy, std::uint32_t k, std::uint32_t group_end, std::uint32_t& cross,
                        double* __restrict buffer, double* __restrict history,
                        std::uint8_t* __restrict touching, int count, const PairLanes<Law>& b) {
-    const double dz = s.z[i] - s.z[j];
+    const double dz = gi.z - gj.z;
     const double rsq = dx * dx + dy * dy + dz * dz;
-    const double sum_r = s.radius[i] + s.radius[j];
+    const double sum_r = gi.r + gj.r;
     const bool touches = rsq < sum_r * sum_r;
     const bool is_cross = j >= group_end;
     const std::uint32_t slot = is_cross ? cross : kInGroup;
@@ -123,25 +124,24 @@ private:
   }
 
   // Stage 1b for a contact found by test_pair: the kinematics and history.
-  static void gather(const ParticleStore& s, std::uint32_t i, std::uint32_t j, int c,
+  static void gather(const GrainKin& gi, const GrainKin& gj, int c,
                      const double* __restrict history, const PairLanes<Law>& b) {
-    b.vrx[c] = s.vx[i] - s.vx[j];
-    b.vry[c] = s.vy[i] - s.vy[j];
-    b.vrz[c] = s.vz[i] - s.vz[j];
-    b.inv_mass_sum[c] = s.inv_mass[i] + s.inv_mass[j];
+    b.vrx[c] = gi.vx - gj.vx;
+    b.vry[c] = gi.vy - gj.vy;
+    b.vrz[c] = gi.vz - gj.vz;
+    b.inv_mass_sum[c] = gi.inv_m + gj.inv_m;
     if constexpr (Law::has_tangential) {
-      const double ri = s.radius[i], rj = s.radius[j];
-      b.sx[c] = ri * s.wx[i] + rj * s.wx[j];
-      b.sy[c] = ri * s.wy[i] + rj * s.wy[j];
-      b.sz[c] = ri * s.wz[i] + rj * s.wz[j];
+      b.sx[c] = gi.r * gi.wx + gj.r * gj.wx;
+      b.sy[c] = gi.r * gi.wy + gj.r * gj.wy;
+      b.sz[c] = gi.r * gi.wz + gj.r * gj.wz;
     }
     if constexpr (Law::has_rolling) {
-      b.wrx[c] = s.wx[i] - s.wx[j];
-      b.wry[c] = s.wy[i] - s.wy[j];
-      b.wrz[c] = s.wz[i] - s.wz[j];
-      b.r_lo[c] = s.radius[i];
-      b.r_hi[c] = s.radius[j];
-      b.inv_inertia_sum[c] = s.inv_inertia[i] + s.inv_inertia[j];
+      b.wrx[c] = gi.wx - gj.wx;
+      b.wry[c] = gi.wy - gj.wy;
+      b.wrz[c] = gi.wz - gj.wz;
+      b.r_lo[c] = gi.r;
+      b.r_hi[c] = gj.r;
+      b.inv_inertia_sum[c] = gi.inv_i + gj.inv_i;
     }
     if constexpr (H > 0)
       for (int q = 0; q < H; ++q)
@@ -167,53 +167,59 @@ private:
   // partner j, directly if j is in the group, else through its buffer slot.
   // n and F_t both change sign for the partner, so n x F_t does not.
   void flush(ParticleStore& s, PairBlock<Law>& b, int count, double* __restrict buffer,
-             double* __restrict history, double dt) const {
+             double* __restrict history, double dt) {
     b.count = count;
     evaluate_block<Law>(b, m_params, dt);
     for (int c = 0; c < count; ++c)
       for (int q = 0; q < H; ++q)
         history[std::size_t(b.entry[c]) * H + q] = b.history[q][c];
+    const GrainKin* __restrict kin = m_kin.data();
+    double* __restrict fx = s.fx.data();
+    double* __restrict fy = s.fy.data();
+    double* __restrict fz = s.fz.data();
+    double* __restrict tx = s.tx.data();
+    double* __restrict ty = s.ty.data();
+    double* __restrict tz = s.tz.data();
     int c = 0;
     for (int r = 0; r < b.rows; ++r) {
       const std::uint32_t i = b.row[r];
-      const double ri = s.radius[i];
-      double fx = s.fx[i], fy = s.fy[i], fz = s.fz[i];
-      double tx = 0, ty = 0, tz = 0;
+      const double ri = kin[i].r;
+      double fxi = fx[i], fyi = fy[i], fzi = fz[i], txi = 0, tyi = 0, tzi = 0;
       if constexpr (Law::produces_torque) {
-        tx = s.tx[i];
-        ty = s.ty[i];
-        tz = s.tz[i];
+        txi = tx[i];
+        tyi = ty[i];
+        tzi = tz[i];
       }
       for (; c < static_cast<int>(b.row_end[r]); ++c) {
-        fx += b.fx[c];
-        fy += b.fy[c];
-        fz += b.fz[c];
+        fxi += b.fx[c];
+        fyi += b.fy[c];
+        fzi += b.fz[c];
         if constexpr (Law::has_tangential) {
           const double lever = ri - 0.5 * b.delta[c]; // [m]
-          tx -= lever * b.gx[c];
-          ty -= lever * b.gy[c];
-          tz -= lever * b.gz[c];
+          txi -= lever * b.gx[c];
+          tyi -= lever * b.gy[c];
+          tzi -= lever * b.gz[c];
         }
         if constexpr (Law::has_rolling) {
-          tx += b.rx[c];
-          ty += b.ry[c];
-          tz += b.rz[c];
+          txi += b.rx[c];
+          tyi += b.ry[c];
+          tzi += b.rz[c];
         }
         if (b.slot[c] == kInGroup) {
           const std::uint32_t j = b.hi[c];
-          s.fx[j] -= b.fx[c];
-          s.fy[j] -= b.fy[c];
-          s.fz[j] -= b.fz[c];
+          fx[j] -= b.fx[c];
+          fy[j] -= b.fy[c];
+          fz[j] -= b.fz[c];
           if constexpr (Law::has_tangential) {
-            const double lever = s.radius[j] - 0.5 * b.delta[c]; // [m]
-            s.tx[j] -= lever * b.gx[c];
-            s.ty[j] -= lever * b.gy[c];
-            s.tz[j] -= lever * b.gz[c];
+            const double lever = kin[j].r - 0.5 * b.delta[c]; // [m]
+            tx[j] -= lever * b.gx[c];
+            ty[j] -= lever * b.gy[c];
+            tz[j] -= lever * b.gz[c];
           }
           if constexpr (Law::has_rolling) {
-            s.tx[j] -= b.rx[c];
-            s.ty[j] -= b.ry[c];
-            s.tz[j] -= b.rz[c];
+            tx[j] -= b.rx[c];
+            ty[j] -= b.ry[c];
+            tz[j] -= b.rz[c];
           }
           continue;
         }
@@ -233,7 +239,7 @@ private:
           slot[kRoll + 2] = b.rz[c];
         }
       }
-      store_load(s, i, fx, fy, fz, tx, ty, tz);
+      store_load(s, i, fxi, fyi, fzi, txi, tyi, tzi);
     }
     b.rows = 0;
   }
@@ -310,9 +316,16 @@ private:
       m_split[std::size_t(t)] = group_at_work(std::size_t(t), std::size_t(threads));
       m_rows.first[std::size_t(t)] = std::min(n, m_split[std::size_t(t)] * rows);
     }
+    m_kin.resize(n);
+    GrainKin* __restrict kin = m_kin.data();
 #pragma omp parallel num_threads(threads) if (threads > 1)
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+      // Each thread packs the grains of its own rows.
+      for (std::size_t i = m_rows.first[t]; i < m_rows.first[t + 1]; ++i)
+        kin[i] = {s.x[i],  s.y[i],        s.z[i],  s.radius[i], s.vx[i], s.vy[i],
+                  s.vz[i], s.inv_mass[i], s.wx[i], s.wy[i],     s.wz[i], s.inv_inertia[i]};
+#pragma omp barrier
       std::unique_ptr<PairBlock<Law>>& block = m_blocks[t];
       PairLanes<Law> lanes(*block);
       // Each thread takes a contiguous run of groups, about its share of the
@@ -339,20 +352,20 @@ private:
             }
           }
           const std::uint32_t row = static_cast<std::uint32_t>(i);
-          const double xi = s.x[i], yi = s.y[i];
+          const GrainKin& gi = kin[i];
           const int first = count;
           for (std::uint32_t k = row_begin; k < row_end; ++k) {
             const std::uint32_t j = pl.partner[k];
-            double dx = xi - s.x[j], dy = yi - s.y[j];
+            double dx = gi.x - kin[j].x, dy = gi.y - kin[j].y;
             if constexpr (Periodic) {
               dx += pl.shift_x[k] * lx;
               dy += pl.shift_y[k] * ly;
             }
-            count = test_pair(s, row, j, dx, dy, k, group_end, cross, buffer, history, touching,
+            count = test_pair(gi, kin[j], j, dx, dy, k, group_end, cross, buffer, history, touching,
                               count, lanes);
           }
           for (int c = first; c < count; ++c)
-            gather(s, row, block->hi[c], c, history, lanes);
+            gather(gi, kin[block->hi[c]], c, history, lanes);
           block->row[block->rows] = row;
           block->row_end[block->rows] = static_cast<std::uint32_t>(count);
           ++block->rows;
@@ -403,8 +416,7 @@ private:
       }
       // The pair pass left the weight plus the pairs within the grain's group.
       const double ri = s.radius[i];
-      double fx = s.fx[i], fy = s.fy[i], fz = s.fz[i];
-      double tx = 0, ty = 0, tz = 0;
+      double fx = s.fx[i], fy = s.fy[i], fz = s.fz[i], tx = 0, ty = 0, tz = 0;
       if constexpr (Law::produces_torque) {
         tx = s.tx[i];
         ty = s.ty[i];
@@ -556,6 +568,7 @@ private:
   RowSplit m_rows;                  // and its rows
   std::vector<std::uint32_t> m_cross_rev_start, m_cross_rev; // each partner's slots, row order
   std::vector<std::uint8_t> m_touching; // per pair: touched at the last pass (or unknown)
+  std::vector<GrainKin> m_kin;          // the grains, packed for the pass
   std::vector<std::unique_ptr<PairBlock<Law>>> m_blocks; // one per thread
   std::vector<double> m_pair_history;
   std::vector<double> m_wall_history;

@@ -29,9 +29,9 @@ class ContactPass {
 public:
   virtual ~ContactPass() = default;
   // Sets every particle's force and torque: gravity, pair contacts, wall
-  // contacts. Two passes, timed apart by the step profile: each pair's force
-  // into a per-pair buffer and each particle's weight plus its own row, then
-  // each particle's reverse row and walls.
+  // contacts. Two passes, timed apart by the step profile: the pairs (each
+  // added to both grains within a row group, or to a buffer slot when the
+  // partner is in a later group), then each particle's buffer slots and walls.
   void compute(ParticleStore& store, const ForceContext& ctx) {
     compute_pair_forces(store, ctx);
     reduce_forces(store, ctx);

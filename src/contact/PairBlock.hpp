@@ -6,8 +6,8 @@
 // touching pair's differences (positions, velocities, surface velocities) and
 // history into the block (scalar loads); evaluate_block runs the law over the
 // block with contiguous loads and stores only, which the compiler vectorises;
-// then each contact's force goes to its slot of the per-pair buffer, and each
-// row's grain sums its own contacts. The law's operations are the same IEEE operations in every
+// then each contact's loads go to both grains, or to its buffer slot
+// (contact/ContactForcePass.hpp). The law's operations are the same IEEE operations in every
 // lane and in the scalar tail, and FP contraction is off (CMakeLists.txt), so the result does not
 // depend on the vector width.
 #include "contact/ContactGeom.hpp"
@@ -17,6 +17,16 @@
 #include <vector>
 
 namespace hf {
+
+// One grain's state as the pair pass reads it, packed in 96 bytes (copied
+// from the particle store at the start of each pass): a partner's test reads
+// one cache line, its kinematics two, where the store's separate arrays would
+// cost a line each.
+struct alignas(32) GrainKin {
+  double x, y, z, r;        // [m]
+  double vx, vy, vz, inv_m; // [m/s], [1/kg]
+  double wx, wy, wz, inv_i; // [rad/s], [1/(kg m^2)]
+};
 
 template <class Law> struct PairBlock {
   static constexpr int H = Law::history_size;

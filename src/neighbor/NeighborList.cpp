@@ -125,16 +125,6 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
       std::copy(rows[t].sy.begin(), rows[t].sy.end(), out.shift_y.begin() + at);
     }
   }
-  // Reverse index, filled in increasing pair order.
-  out.rev_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < pairs; ++k)
-    ++out.rev_start[out.partner[k] + 1];
-  for (std::size_t j = 0; j < n; ++j)
-    out.rev_start[j + 1] += out.rev_start[j];
-  out.rev_pair.resize(pairs);
-  std::vector<std::uint32_t> fill(out.rev_start.begin(), out.rev_start.end() - 1);
-  for (std::size_t k = 0; k < pairs; ++k)
-    out.rev_pair[fill[out.partner[k]]++] = static_cast<std::uint32_t>(k);
 }
 
 void build_wall_list(const ParticleStore& s, const std::vector<Plane>& walls, double skin,

@@ -14,16 +14,12 @@
 namespace hf {
 
 // Half list in compressed rows: pair k = (i, partner[k]) for k in
-// [row_start[i], row_start[i+1]), each unordered pair once, i < partner.
-// The reverse index lists, for every particle j, the pairs in which it is the
-// partner, in increasing k; with it each particle sums its contact forces in a
-// fixed order, so results do not depend on the thread count.
+// [row_start[i], row_start[i+1]), each unordered pair once, i < partner
+// (the contact pass indexes the pairs it needs in reverse itself).
 struct PairList {
   std::vector<std::uint32_t> row_start{0};
   std::vector<std::uint32_t> partner;
   std::vector<std::int8_t> shift_x, shift_y; // periodic image: dx = x_i - x_j + shift_x * L_x
-  std::vector<std::uint32_t> rev_start{0};
-  std::vector<std::uint32_t> rev_pair;
   std::size_t pairs() const { return partner.size(); }
 };
 

@@ -278,9 +278,7 @@ std::size_t Simulation::memory_bytes() const {
         &s.mass, &s.inv_mass, &s.inv_inertia, &m_ref_x, &m_ref_y, &m_ref_z})
     b += a->capacity() * sizeof(double);
   b += s.material.capacity() * 2 + s.state.capacity() + s.id.capacity() * 8 + s.size() * 8;
-  b += (m_pairs.row_start.capacity() + m_pairs.partner.capacity() + m_pairs.rev_start.capacity() +
-        m_pairs.rev_pair.capacity()) *
-       4;
+  b += (m_pairs.row_start.capacity() + m_pairs.partner.capacity()) * 4;
   b += m_pairs.shift_x.capacity() + m_pairs.shift_y.capacity();
   b += (m_wall_list.row_start.capacity()) * 4 + m_wall_list.wall.capacity() * 2;
   b += m_contact->history_bytes() + m_contact->buffer_bytes();

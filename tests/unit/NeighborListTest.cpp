@@ -67,14 +67,6 @@ void check(bool px, bool py) {
     }
   EXPECT_EQ(listed.size(), expected);
   EXPECT_GT(expected, 1000u);
-  // Reverse index: every pair appears once under its partner.
-  std::size_t reverse = 0;
-  for (std::uint32_t j = 0; j < s.size(); ++j)
-    for (std::uint32_t q = list.rev_start[j]; q < list.rev_start[j + 1]; ++q) {
-      EXPECT_EQ(list.partner[list.rev_pair[q]], j);
-      ++reverse;
-    }
-  EXPECT_EQ(reverse, list.pairs());
 }
 
 } // namespace
