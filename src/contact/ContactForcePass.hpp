@@ -168,8 +168,7 @@ private:
   // n and F_t both change sign for the partner, so n x F_t does not.
   void flush(ParticleStore& s, PairBlock<Law>& b, int count, double* __restrict buffer,
              double* __restrict history, double dt) {
-    b.count = count;
-    evaluate_block<Law>(b, m_params, dt);
+    evaluate_block<Law>(b, count, m_params, dt);
     for (int c = 0; c < count; ++c)
       for (int q = 0; q < H; ++q)
         history[std::size_t(b.entry[c]) * H + q] = b.history[q][c];

@@ -48,7 +48,6 @@ template <class Law> struct PairBlock {
     row_end.resize(capacity);
   }
   int capacity;
-  int count = 0;
   // Stage 1 inputs for the pair (i, j) of the half list, i = lo < j = hi.
   std::vector<double> dx, dy, dz;             // x_lo - x_hi [m]
   std::vector<double> rsq;                    // |x_lo - x_hi|^2 [m^2]
@@ -96,11 +95,10 @@ template <class Law> struct PairLanes {
   double* __restrict history[H > 0 ? H : 1];
 };
 
-// Stage 2: the law over every contact of the block (all of them touch).
+// Stage 2: the law over the block's first `count` contacts (all of them touch).
 template <class Law>
-void evaluate_block(PairBlock<Law>& b, const typename Law::Params& params, double dt) {
+void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& params, double dt) {
   constexpr int H = Law::history_size;
-  const int count = b.count;
   double* __restrict hist[H > 0 ? H : 1];
   for (int q = 0; q < H; ++q)
     hist[q] = b.history[q].data();
