@@ -253,18 +253,15 @@ private:
   void index_cross_pairs(const PairList& pl, std::size_t n) {
     const std::size_t rows = group_rows(n), groups = (n + rows - 1) / rows;
     m_group_cross_start.assign(groups + 1, 0);
-    m_cross_rev_start.assign(n + 1, 0);
-    std::uint32_t cross = 0;
+    std::vector<std::uint32_t> partner_of_slot; // slots in list order
     for (std::size_t g = 0; g < groups; ++g) {
       const std::size_t end = std::min(n, (g + 1) * rows);
       for (std::size_t i = g * rows; i < end; ++i)
         for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
-          if (pl.partner[k] >= end) {
-            ++cross;
-            ++m_cross_rev_start[pl.partner[k] + 1];
-          }
-      m_group_cross_start[g + 1] = cross;
+          if (pl.partner[k] >= end) partner_of_slot.push_back(pl.partner[k]);
+      m_group_cross_start[g + 1] = static_cast<std::uint32_t>(partner_of_slot.size());
     }
+    const std::uint32_t cross = static_cast<std::uint32_t>(partner_of_slot.size());
     // Until a pass times them, a group's time is taken as 10 ns per pair.
     m_group_time.resize(groups);
     m_group_work.assign(groups + 1, 0);
@@ -274,17 +271,16 @@ private:
             1e-8 * (pl.row_start[std::min(n, (g + 1) * rows)] - pl.row_start[g * rows]);
       m_group_work[g + 1] = m_group_work[g] + m_group_time[g];
     }
+    // Each partner's slots, by a stable counting sort: in row order.
+    m_cross_rev_start.assign(n + 1, 0);
+    for (std::uint32_t j : partner_of_slot)
+      ++m_cross_rev_start[j + 1];
     for (std::size_t j = 0; j < n; ++j)
       m_cross_rev_start[j + 1] += m_cross_rev_start[j];
     m_cross_rev.resize(cross);
     std::vector<std::uint32_t> fill(m_cross_rev_start.begin(), m_cross_rev_start.end() - 1);
-    std::uint32_t slot = 0;
-    for (std::size_t g = 0; g < groups; ++g) {
-      const std::size_t end = std::min(n, (g + 1) * rows);
-      for (std::size_t i = g * rows; i < end; ++i)
-        for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k)
-          if (pl.partner[k] >= end) m_cross_rev[fill[pl.partner[k]]++] = slot++;
-    }
+    for (std::uint32_t slot = 0; slot < cross; ++slot)
+      m_cross_rev[fill[partner_of_slot[slot]]++] = slot;
     // Grown by 1/16 over the need, not doubled as resize would (memory per grain).
     const std::size_t need = std::size_t(cross) * B;
     if (m_buffer.capacity() < need) m_buffer.reserve(need * 17 / 16);
