@@ -1,7 +1,7 @@
 // The step on the hard case's dense pile (tests/scenes/hard/dense_pile.toml:
 // 10,000 grains at rest, hooke + linear_history + constant-torque rolling
-// resistance, dt = t_c/50), the pile HardCase.DensePileStaysAtRestFor2e5Steps
-// keeps at rest for 2e5 steps. Prints the time per particle-step on 2 threads (--threads),
+// resistance, dt = t_c/50), the pile the HardCase.DensePileAtRest tests keep
+// at rest for 2e5 steps. Prints the time per particle-step on 2 threads (--threads),
 // its split over the parts of the step, and the pairs and contacts per grain
 // (the skin sets how many of the pairs are apart).
 //
@@ -46,7 +46,7 @@ std::size_t touching_pairs(const Simulation& sim) {
 } // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"The step on the dense pile of HardCase.DensePileStaysAtRestFor2e5Steps"};
+  CLI::App app{"The step on the dense pile of the HardCase.DensePileAtRest tests"};
   std::int64_t steps = 20000;
   std::string state = "/tmp/hf_bench_dense_pile.state";
   std::vector<std::string> overrides;

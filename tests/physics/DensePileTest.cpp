@@ -1,8 +1,10 @@
 // Hard case: a dense pile of 10,000 grains at rest for 2e5 steps
-// (tests/scenes/hard/dense_pile.toml). Two CTest tests sharing a fixture, so
-// that each stays under two minutes: DensePile.Settles pours the pile and
-// saves its state; DensePile.StaysAtRest continues from it for 2e5 steps.
-// Both run on 2 threads (PROCESSORS 2 in tests/CMakeLists.txt).
+// (tests/scenes/hard/dense_pile.toml). Three CTest tests chained by fixtures,
+// so that each stays under two minutes: DensePile.Settles pours the pile and
+// saves its state; DensePile.AtRestFirstHalf continues from it for 1e5 steps
+// and saves its state and energies; DensePile.AtRestSecondHalf runs the other
+// 1e5 steps and judges the whole 2e5. All run on 2 threads (PROCESSORS 2 in
+// tests/CMakeLists.txt).
 //
 // Bounds, from the pile's own energy scale: its potential energy above the
 // floor is about N m g H/2 = 1e4 x 1.3e-6 kg x 9.81 m/s^2 x 10 mm = 1.3e-3 J.
@@ -19,6 +21,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -70,24 +73,74 @@ TEST(DensePile, Settles) {
   ASSERT_TRUE(out.good());
 }
 
-TEST(DensePile, StaysAtRestFor2e5Steps) {
-  omp_set_num_threads(2);
-  ASSERT_TRUE(std::filesystem::exists(kState)) << "DensePile.Settles must run first";
-  BuiltScene b = pile();
-  Simulation& sim = *b.sim;
-  std::ifstream in(kState, std::ios::binary);
-  sim.read_state(in);
-  const std::int64_t start = sim.step_count(), steps = 200000, every = 2000;
-  std::vector<double> ke;
-  ke.push_back(kinetic(sim.particles()));
-  for (std::int64_t done = 0; done < steps; done += every) {
-    sim.step(every);
+// The 2e5 steps at rest run as two tests of 1e5 steps each, so that each
+// stays under two minutes; the second continues the first bit for bit from its
+// state and its kinetic-energy series (a checkpoint resumes exactly), so the
+// pair checks the same trajectory as one run of 2e5 steps would.
+constexpr std::int64_t kAtRestSteps = 200000, kCheckEvery = 2000;
+const char* const kHalfState = "/tmp/hf_dense_pile_half.state";
+const char* const kHalfSeries = "/tmp/hf_dense_pile_half.ke";
+
+// Runs `steps` more steps, appending the kinetic energy every kCheckEvery
+// steps to ke; each must be finite and below the at-rest bound.
+void stay_at_rest(Simulation& sim, std::int64_t steps, std::vector<double>& ke) {
+  for (std::int64_t done = 0; done < steps; done += kCheckEvery) {
+    sim.step(kCheckEvery);
     ASSERT_LT(sim.first_nonfinite(), 0) << "NaN at step " << sim.step_count();
     ke.push_back(kinetic(sim.particles()));
     ASSERT_LT(ke.back(), kAtRestKe)
         << "kinetic energy " << ke.back() << " J at step " << sim.step_count();
   }
-  EXPECT_EQ(sim.step_count(), start + steps);
+}
+
+// The pile resumed from a state an earlier test saved.
+BuiltScene resumed_pile(const char* state) {
+  BuiltScene b = pile();
+  std::ifstream in(state, std::ios::binary);
+  b.sim->read_state(in);
+  return b;
+}
+
+TEST(DensePile, AtRestFirstHalf) {
+  omp_set_num_threads(2);
+  ASSERT_TRUE(std::filesystem::exists(kState)) << "DensePile.Settles must run first";
+  BuiltScene b = resumed_pile(kState);
+  Simulation& sim = *b.sim;
+  const std::int64_t start = sim.step_count();
+  std::vector<double> ke{kinetic(sim.particles())};
+  stay_at_rest(sim, kAtRestSteps / 2, ke);
+  ASSERT_FALSE(HasFatalFailure());
+  std::ofstream state(kHalfState, std::ios::binary);
+  sim.write_state(state);
+  std::FILE* series = std::fopen(kHalfSeries, "w");
+  ASSERT_NE(series, nullptr);
+  std::fprintf(series, "%lld\n", static_cast<long long>(start));
+  for (double k : ke)
+    std::fprintf(series, "%.17g\n", k); // exact round trip of a double
+  ASSERT_EQ(std::fclose(series), 0);
+  ASSERT_TRUE(state.good());
+  std::printf("dense pile at rest, steps %lld to %lld: largest kinetic energy %.3e J\n",
+              static_cast<long long>(start), static_cast<long long>(sim.step_count()),
+              *std::max_element(ke.begin(), ke.end()));
+}
+
+TEST(DensePile, AtRestSecondHalf) {
+  omp_set_num_threads(2);
+  ASSERT_TRUE(std::filesystem::exists(kHalfState)) << "DensePile.AtRestFirstHalf must run first";
+  BuiltScene b = resumed_pile(kHalfState);
+  Simulation& sim = *b.sim;
+  std::ifstream series(kHalfSeries);
+  long long start = 0;
+  series >> start;
+  std::vector<double> ke;
+  for (double k; series >> k;)
+    ke.push_back(k);
+  ASSERT_EQ(ke.size(), std::size_t(kAtRestSteps / 2 / kCheckEvery + 1)) << kHalfSeries;
+  ASSERT_EQ(sim.step_count(), start + kAtRestSteps / 2);
+  stay_at_rest(sim, kAtRestSteps / 2, ke);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_EQ(sim.step_count(), start + kAtRestSteps);
+  // Over the whole 2e5 steps: the energy does not grow.
   const std::size_t tenth = ke.size() / 10;
   double first = 0, last = 0;
   for (std::size_t k = 0; k < tenth; ++k) {
@@ -95,9 +148,6 @@ TEST(DensePile, StaysAtRestFor2e5Steps) {
     last += ke[ke.size() - 1 - k] / double(tenth);
   }
   EXPECT_LE(last, first) << "the kinetic energy grows at rest";
-  double worst = 0;
-  for (double k : ke)
-    worst = std::max(worst, k);
   // The series every 20,000 steps, so that a failure shows how the energy
   // grew (docs/hard-cases.md: a steady rise over 1e5 steps has been seen).
   std::printf("kinetic energy every 20000 steps [J]:");
@@ -106,7 +156,8 @@ TEST(DensePile, StaysAtRestFor2e5Steps) {
   std::printf("\n");
   std::printf("dense pile at rest for %lld steps: kinetic energy %.3e J at the start, mean %.3e J "
               "over the first tenth, %.3e J over the last, largest %.3e J\n",
-              static_cast<long long>(steps), ke.front(), first, last, worst);
+              static_cast<long long>(kAtRestSteps), ke.front(), first, last,
+              *std::max_element(ke.begin(), ke.end()));
 }
 
 } // namespace
