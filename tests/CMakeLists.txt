@@ -68,21 +68,26 @@ if(HEAPFLOW_HAVE_UI)
                        PASS_REGULAR_EXPRESSION "no display.*heapflow run, heapflow render")
 endif()
 
-# Hard case, a dense pile of 10,000 grains at rest for 2e5 steps: three tests
-# chained by fixtures (the pile settles; steps 0 to 1e5 at rest; steps 1e5 to
-# 2e5, judged over all 2e5), each on both cores and each under two minutes.
+# Hard case, a dense pile of 10,000 grains at rest for 2e5 steps: four tests
+# chained by fixtures (the pile pours for 1e5 steps; it settles; steps 0 to 1e5
+# at rest; steps 1e5 to 2e5, judged over all 2e5), each on both cores and each
+# under two minutes.
 add_executable(pile_tests physics/DensePileTest.cpp)
 target_link_libraries(pile_tests PRIVATE hf_app GTest::gtest GTest::gtest_main)
 target_compile_definitions(pile_tests PRIVATE ${HF_TEST_DEFS})
+add_test(NAME HardCase.DensePilePours COMMAND pile_tests --gtest_filter=DensePile.Pours)
 add_test(NAME HardCase.DensePileSettles COMMAND pile_tests --gtest_filter=DensePile.Settles)
 add_test(NAME HardCase.DensePileAtRestSteps0To1e5
          COMMAND pile_tests --gtest_filter=DensePile.AtRestFirstHalf)
 add_test(NAME HardCase.DensePileAtRestSteps1e5To2e5
          COMMAND pile_tests --gtest_filter=DensePile.AtRestSecondHalf)
-set_tests_properties(HardCase.DensePileSettles PROPERTIES FIXTURES_SETUP dense_pile
+set_tests_properties(HardCase.DensePilePours PROPERTIES FIXTURES_SETUP dense_pile_poured
                      PROCESSORS 2 TIMEOUT 300)
+set_tests_properties(HardCase.DensePileSettles PROPERTIES FIXTURES_REQUIRED dense_pile_poured
+                     FIXTURES_SETUP dense_pile PROCESSORS 2 TIMEOUT 300)
 set_tests_properties(HardCase.DensePileAtRestSteps0To1e5 PROPERTIES
-                     FIXTURES_REQUIRED dense_pile FIXTURES_SETUP dense_pile_half
-                     PROCESSORS 2 TIMEOUT 300)
+                     FIXTURES_REQUIRED "dense_pile_poured;dense_pile"
+                     FIXTURES_SETUP dense_pile_half PROCESSORS 2 TIMEOUT 300)
 set_tests_properties(HardCase.DensePileAtRestSteps1e5To2e5 PROPERTIES
-                     FIXTURES_REQUIRED "dense_pile;dense_pile_half" PROCESSORS 2 TIMEOUT 300)
+                     FIXTURES_REQUIRED "dense_pile_poured;dense_pile;dense_pile_half"
+                     PROCESSORS 2 TIMEOUT 300)

@@ -38,7 +38,9 @@ std::string to_string(TangentialKind k) {
   return "?";
 }
 std::string to_string(RollingKind k) {
-  return k == RollingKind::none ? "none" : "constant_torque";
+  return k == RollingKind::none              ? "none"
+         : k == RollingKind::constant_torque ? "constant_torque"
+                                             : "spring_dashpot";
 }
 
 } // namespace hf

@@ -10,7 +10,7 @@ namespace hf {
 
 enum class DampingKind { restitution, mass_scaled };
 enum class TangentialKind { none, linear_nohistory, linear_history };
-enum class RollingKind { none, constant_torque };
+enum class RollingKind { none, constant_torque, spring_dashpot };
 
 struct ContactChoice {
   bool clip_normal = false;
@@ -27,7 +27,8 @@ struct ContactParameters {
   double mu = 0;                         // friction coefficient [-]
   double k_t = 0;                        // tangential stiffness [N/m], linear_history
   double tangential_damping_ratio = 0.5; // c_t / c_n [-]
-  double mu_r = 0;                       // rolling friction coefficient [-], constant_torque
+  double mu_r = 0;                       // rolling friction coefficient [-], any rolling model
+  double rolling_damping_ratio = 0.3;    // eta_r [-], spring_dashpot
 };
 
 // Normal damping coefficient c_n [kg/s] for a contact of reduced mass m_eff.

@@ -7,6 +7,7 @@
 #include "contact/damping/DampingRestitution.hpp"
 #include "contact/normal/NormalHooke.hpp"
 #include "contact/rolling/RollingConstantTorque.hpp"
+#include "contact/rolling/RollingSpringDashpot.hpp"
 
 #include <cmath>
 
@@ -40,11 +41,17 @@ std::unique_ptr<ContactPass> dispatch(const ContactChoice& c, const ContactParam
     auto params = base_params<Law>(p);
     set(params.tangential, p);
     if constexpr (Rolling::enabled) params.rolling.mu_r = p.mu_r;
+    if constexpr (std::is_same_v<Rolling, RollingSpringDashpot>) {
+      params.rolling.k_r_per_r2 = 2.25 * p.k_n * p.mu_r * p.mu_r; // k_r / R*^2, Ai et al. 2011
+      params.rolling.eta_r = p.rolling_damping_ratio;
+    }
     return with_geometry<Law>(params, periodic, walls);
   };
   auto with_rolling = [&]<class Normal, class Damping>() {
     if (c.rolling == RollingKind::constant_torque)
       return build.template operator()<Normal, Damping, RollingConstantTorque>();
+    if (c.rolling == RollingKind::spring_dashpot)
+      return build.template operator()<Normal, Damping, RollingSpringDashpot>();
     return build.template operator()<Normal, Damping, RollingNone>();
   };
   const bool restitution = c.damping == DampingKind::restitution;

@@ -122,6 +122,7 @@ BuiltScene build(const SceneSpec& s) {
   cp.k_t = cs.k_t_ratio * cs.k_n;
   cp.tangential_damping_ratio = cs.tangential_damping_ratio;
   cp.mu_r = cs.mu_rolling;
+  cp.rolling_damping_ratio = cs.rolling_damping_ratio;
   if (cs.choice.damping == DampingKind::restitution) {
     const double e = *cs.restitution;
     if (cs.choice.clip_normal) {

@@ -77,12 +77,17 @@ void read_contact(TomlReader& c, SceneSpec& s) {
   // Read whatever the law, so that switching laws with --set keeps a scene valid;
   // only linear_history uses it.
   k.k_t_ratio = c.number_or("k_t_ratio", 2.0 / 7.0, Range::positive());
-  const std::string rolling = c.string_or("rolling", "none", {"none", "constant_torque"});
-  k.choice.rolling = rolling == "none" ? RollingKind::none : RollingKind::constant_torque;
+  const std::string rolling =
+      c.string_or("rolling", "none", {"none", "constant_torque", "spring_dashpot"});
+  k.choice.rolling = rolling == "none"              ? RollingKind::none
+                     : rolling == "constant_torque" ? RollingKind::constant_torque
+                                                    : RollingKind::spring_dashpot;
   if (k.choice.rolling != RollingKind::none)
     k.mu_rolling = c.number("mu_rolling", Range::non_negative());
   else
     k.mu_rolling = c.number_or("mu_rolling", 0.0, Range::non_negative());
+  // Read whatever the law, as k_t_ratio; only spring_dashpot uses it.
+  k.rolling_damping_ratio = c.number_or("rolling_damping_ratio", 0.3, Range::non_negative());
   c.finish();
 }
 

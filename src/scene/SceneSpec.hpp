@@ -27,6 +27,7 @@ struct ContactSpec {
   double k_t_ratio = 2.0 / 7.0;          // k_t = k_t_ratio k_n [-]
   double tangential_damping_ratio = 0.5; // c_t = ratio c_n [-]
   double mu_rolling = 0;                 // rolling friction coefficient [-]
+  double rolling_damping_ratio = 0.3;    // eta_r of the spring_dashpot rolling model [-]
 };
 
 struct ParticleSpec {

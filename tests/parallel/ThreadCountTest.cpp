@@ -16,6 +16,16 @@ TEST(ThreadCount, SettleBoxStateIsBitIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(one["state_sha256"], two["state_sha256"]);
 }
 
+TEST(ThreadCount, SettleBoxWithSpringDashpotRollingIsBitIdenticalForOneAndTwoThreads) {
+  // The rolling spring's history carried through the same rebuilds and sorts.
+  const auto one = test::run("settle_box", {"contact.rolling=spring_dashpot"}, 1, 20000);
+  const auto two = test::run("settle_box", {"contact.rolling=spring_dashpot"}, 2, 20000);
+  EXPECT_GT(one["neighbor_rebuilds"].get<int>(), 10);
+  EXPECT_EQ(one["state_sha256"], two["state_sha256"]);
+  EXPECT_NE(one["state_sha256"], test::run("settle_box", {}, 1, 20000)["state_sha256"])
+      << "the rolling model was not switched";
+}
+
 } // namespace hf
 
 namespace hf {

@@ -1,9 +1,10 @@
 // Hard case: a dense pile of 10,000 grains at rest for 2e5 steps
-// (tests/scenes/hard/dense_pile.toml). Three CTest tests chained by fixtures,
-// so that each stays under two minutes: DensePile.Settles pours the pile and
-// saves its state; DensePile.AtRestFirstHalf continues from it for 1e5 steps
-// and saves its state and energies; DensePile.AtRestSecondHalf runs the other
-// 1e5 steps and judges the whole 2e5. All run on 2 threads (PROCESSORS 2 in
+// (tests/scenes/hard/dense_pile.toml). Four CTest tests chained by fixtures,
+// so that each stays under two minutes: DensePile.Pours pours the pile for
+// 1e5 steps; DensePile.Settles continues until it is settled and saves its
+// state; DensePile.AtRestFirstHalf continues from it for 1e5 steps and saves
+// its state and energies; DensePile.AtRestSecondHalf runs the other 1e5 steps
+// and judges the whole 2e5. All run on 2 threads (PROCESSORS 2 in
 // tests/CMakeLists.txt).
 //
 // Bounds, from the pile's own energy scale: its potential energy above the
@@ -33,6 +34,8 @@ namespace {
 constexpr double kAtRestKe = 1e-9;             // [J]
 constexpr double kSettledKe = 0.1 * kAtRestKe; // [J]
 constexpr int kSettledChecks = 3;
+constexpr std::int64_t kPourSteps = 100000;
+const char* const kPoured = "/tmp/hf_dense_pile_poured.state";
 const char* const kState = "/tmp/hf_dense_pile.state";
 
 BuiltScene pile() {
@@ -49,16 +52,43 @@ double kinetic(const ParticleStore& s) { // translation + rotation [J]
   return ke;
 }
 
-TEST(DensePile, Settles) {
+// The pile resumed from a state an earlier test saved.
+BuiltScene resumed_pile(const char* state) {
+  BuiltScene b = pile();
+  std::ifstream in(state, std::ios::binary);
+  b.sim->read_state(in);
+  return b;
+}
+
+// Poured from its lattice, the grains fall a few mm and pile up: 1e5 steps
+// (0.14 s), in a test of its own so that each test stays under two minutes.
+TEST(DensePile, Pours) {
   omp_set_num_threads(2);
   BuiltScene b = pile();
   Simulation& sim = *b.sim;
   ASSERT_EQ(sim.particles().size(), 10000u);
+  while (sim.step_count() < kPourSteps) {
+    sim.step(5000);
+    ASSERT_LT(sim.first_nonfinite(), 0) << "NaN at step " << sim.step_count();
+    std::printf("step %lld: kinetic energy %.3e J\n", static_cast<long long>(sim.step_count()),
+                kinetic(sim.particles()));
+  }
+  std::ofstream out(kPoured, std::ios::binary);
+  sim.write_state(out);
+  ASSERT_TRUE(out.good());
+}
+
+TEST(DensePile, Settles) {
+  omp_set_num_threads(2);
+  ASSERT_TRUE(std::filesystem::exists(kPoured)) << "DensePile.Pours must run first";
+  BuiltScene b = resumed_pile(kPoured);
+  Simulation& sim = *b.sim;
+  ASSERT_EQ(sim.step_count(), kPourSteps);
   double ke = kinetic(sim.particles());
   int quiet = 0; // checks in a row below the settled bound
-  // At most 1.7e5 steps (0.24 s); poured from its lattice, the pile was
-  // measured to come to rest after about 1.45e5 steps.
-  while (sim.step_count() < 170000 && quiet < kSettledChecks) {
+  // At most 2e5 steps in all (0.29 s); the pile was measured to meet the
+  // criterion at step 160,000.
+  while (sim.step_count() < 200000 && quiet < kSettledChecks) {
     sim.step(5000);
     ke = kinetic(sim.particles());
     quiet = ke < kSettledKe ? quiet + 1 : 0;
@@ -91,14 +121,6 @@ void stay_at_rest(Simulation& sim, std::int64_t steps, std::vector<double>& ke) 
     ASSERT_LT(ke.back(), kAtRestKe)
         << "kinetic energy " << ke.back() << " J at step " << sim.step_count();
   }
-}
-
-// The pile resumed from a state an earlier test saved.
-BuiltScene resumed_pile(const char* state) {
-  BuiltScene b = pile();
-  std::ifstream in(state, std::ios::binary);
-  b.sim->read_state(in);
-  return b;
 }
 
 TEST(DensePile, AtRestFirstHalf) {

@@ -3,9 +3,10 @@
 
 namespace hf {
 
-// No rolling resistance. A rolling model (e.g. SDS, Luding 2008) is a struct
-// with the same members and enabled = true; ContactForcePass already applies
-// its torque (ContactForce::r*), so adding one does not touch the force loop.
+// No rolling resistance. A rolling model (RollingConstantTorque,
+// RollingSpringDashpot) is a struct with the same members and enabled = true;
+// ContactForcePass already applies its torque (ContactForce::r*), so adding
+// one does not touch the force loop.
 struct RollingNone {
   static constexpr const char* name = "none";
   static constexpr bool enabled = false;

@@ -1,0 +1,59 @@
+#pragma once
+#include "contact/ContactGeom.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hf {
+
+// Elastic-plastic spring-dashpot (EPSD) rolling resistance, model C of Ai,
+// Chen, Rotter & Ooi, Powder Technol. 206 (2011) 269, after Iwashita & Oda
+// (1998) (LIGGGHTS `rolling_friction epsd`):
+//   M_k += -k_r w_rel dt, capped at |M_k| <= M_m = mu_r R* max(F_n, 0)   [N m]
+//   M_r = M_k - f C_r w_rel, f = 0 at full mobilisation (|M_k| = M_m), else 1
+// with k_r = 2.25 k_n mu_r^2 R*^2 [N m/rad] (Ai et al.'s stiffness for 3D, the
+// prefactor LIGGGHTS epsd uses), C_r = eta_r 2 sqrt(I_r k_r) [N m s], and I_r the reduced moment of
+// inertia about the contact point, 1 / (1/(I_i + m_i R_i^2) + 1/(I_j + m_j R_j^2)).
+// For solid spheres I + m R^2 = 3.5 I, so I_r = 3.5 / (1/I_i + 1/I_j) [kg m^2].
+//
+// Unlike the constant torque, the spring holds a steady torque below M_m
+// exactly: a grain on a slope with tan(theta) < mu_r deflects by M/k_r and
+// stays, where the capped constant torque lets it creep at w = T dt / I.
+// In the plastic range (|M_k| = M_m) it is the constant torque. As with the
+// constant torque it acts on the whole relative angular velocity w_i - w_j
+// (twisting too). M_k [N m] is the history, 3 doubles per contact, kept in the
+// lab frame (not rotated with the pair, as in LIGGGHTS).
+struct RollingSpringDashpot {
+  static constexpr const char* name = "spring_dashpot";
+  static constexpr bool enabled = true;
+  static constexpr int history_size = 3;
+  struct Params {
+    double mu_r;       // rolling friction coefficient [-]
+    double k_r_per_r2; // k_r / R*^2 = 2.25 k_n mu_r^2 [N/m]
+    double eta_r;      // damping ratio of the rolling dashpot [-]
+  };
+  static void torque(const ContactGeom& g, const Params& p, double fn, double* m_k, double& rx,
+                     double& ry, double& rz) {
+    const double k_r = p.k_r_per_r2 * g.r_eff * g.r_eff; // [N m/rad]
+    m_k[0] -= k_r * g.wrx * g.dt;
+    m_k[1] -= k_r * g.wry * g.dt;
+    m_k[2] -= k_r * g.wrz * g.dt;
+    const double m_m = p.mu_r * g.r_eff * std::max(fn, 0.0); // [N m]
+    const double m2 = m_k[0] * m_k[0] + m_k[1] * m_k[1] + m_k[2] * m_k[2];
+    // Selects, not branches, so that the law vectorises.
+    const bool full = m2 > m_m * m_m; // then also m2 > 0
+    const double scale = full ? m_m / std::sqrt(full ? m2 : 1.0) : 1.0;
+    m_k[0] *= scale;
+    m_k[1] *= scale;
+    m_k[2] *= scale;
+    // I_r = 3.5 / inv_inertia_sum; a pair of frozen grains (no inertia) gets no dashpot.
+    const bool free = g.inv_inertia_sum > 0;
+    const double c_r = p.eta_r * 2.0 * std::sqrt(k_r * 3.5 / (free ? g.inv_inertia_sum : 1.0));
+    const double c = full || !free ? 0.0 : c_r; // [N m s]
+    rx = m_k[0] - c * g.wrx;
+    ry = m_k[1] - c * g.wry;
+    rz = m_k[2] - c * g.wrz;
+  }
+};
+
+} // namespace hf
