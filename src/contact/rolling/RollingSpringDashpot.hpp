@@ -12,8 +12,9 @@ namespace hf {
 //   M_k += -k_r w_rel dt, capped at |M_k| <= M_m = mu_r R* max(F_n, 0)   [N m]
 //   M_r = M_k - f C_r w_rel, f = 0 at full mobilisation (|M_k| = M_m), else 1
 // with k_r = 2.25 k_n mu_r^2 R*^2 [N m/rad] (Ai et al.'s stiffness for 3D, the
-// prefactor LIGGGHTS epsd uses), C_r = eta_r 2 sqrt(I_r k_r) [N m s], and I_r the reduced moment of
-// inertia about the contact point, 1 / (1/(I_i + m_i R_i^2) + 1/(I_j + m_j R_j^2)).
+// prefactor LIGGGHTS epsd uses), C_r = eta_r 2 sqrt(I_r k_r) [N m s], and I_r
+// the reduced moment of inertia about the contact point,
+// 1 / (1/(I_i + m_i R_i^2) + 1/(I_j + m_j R_j^2)).
 // For solid spheres I + m R^2 = 3.5 I, so I_r = 3.5 / (1/I_i + 1/I_j) [kg m^2].
 //
 // Unlike the constant torque, the spring holds a steady torque below M_m
