@@ -87,12 +87,13 @@ private:
   static constexpr int B = 3 + (Law::has_tangential ? 4 : 0) + (Law::has_rolling ? 3 : 0);
 
   // Stage 1a for one pair, without a branch on the outcome (a coin toss in a
-  // dense packing): its geometry goes into the block at `count`, which
-  // advances only if the pair touches. touching[k] says whether pair k touched
-  // at its last step: a contact that broke forgets its history (and zeroes its
-  // buffer slot, if it has one); a pair that stays apart writes nothing. A
-  // pair whose partner is in a later group (j >= group_end) takes the next
-  // buffer slot, `cross`.
+  // dense packing): the pair's entry, row and buffer slot go into the block at
+  // `count`, which advances only if the pair touches (the gather works its
+  // geometry out again, for the contacts only). touching[k] says whether pair
+  // k touched at its last step: a contact that broke forgets its history (and
+  // zeroes its buffer slot, if it has one); a pair that stays apart writes
+  // nothing. A pair whose partner is in a later group (j >= group_end) takes
+  // the next buffer slot, `cross`.
   static int test_pair(const GrainKin& gi, const GrainKin& gj, std::uint32_t i, std::uint32_t j,
                        double dx, double dy, std::uint32_t k, std::uint32_t group_end,
                        std::uint32_t& cross, double* __restrict buffer, double* __restrict history,
@@ -112,21 +113,31 @@ private:
         history[std::size_t(k) * H + q] = 0.0;
     }
     touching[k] = touches;
-    b.dx[count] = dx;
-    b.dy[count] = dy;
-    b.dz[count] = dz;
-    b.rsq[count] = rsq;
-    b.sum_r[count] = sum_r;
     b.entry[count] = k;
     b.lo[count] = i;
-    b.hi[count] = j;
     b.slot[count] = slot;
     return count + touches;
   }
 
-  // Stage 1b for a contact found by test_pair: the kinematics and history.
-  static void gather(const GrainKin& gi, const GrainKin& gj, int c,
-                     const double* __restrict history, const PairLanes<Law>& b) {
+  // Stage 1b for a contact found by test_pair: its geometry again (the same
+  // operations as the test, so the same numbers), kinematics and history.
+  static void gather(const GrainKin* __restrict kin, const PairList& pl, double lx, double ly,
+                     int c, const double* __restrict history, const PairLanes<Law>& b) {
+    const std::uint32_t k = b.entry[c], j = pl.partner[k];
+    const GrainKin& gi = kin[b.lo[c]];
+    const GrainKin& gj = kin[j];
+    b.hi[c] = j;
+    double dx = gi.x - gj.x, dy = gi.y - gj.y;
+    if constexpr (Periodic) {
+      dx += pl.shift_x[k] * lx;
+      dy += pl.shift_y[k] * ly;
+    }
+    const double dz = gi.z - gj.z;
+    b.dx[c] = dx;
+    b.dy[c] = dy;
+    b.dz[c] = dz;
+    b.rsq[c] = dx * dx + dy * dy + dz * dz;
+    b.sum_r[c] = gi.r + gj.r;
     b.vrx[c] = gi.vx - gj.vx;
     b.vry[c] = gi.vy - gj.vy;
     b.vrz[c] = gi.vz - gj.vz;
@@ -167,13 +178,13 @@ private:
   // -(R_i - delta/2) n x F_t plus the rolling torque), and the opposite on the
   // partner j, directly if j is in the group, else through its buffer slot.
   // n and F_t both change sign for the partner, so n x F_t does not.
-  void flush(ParticleStore& s, PairBlock<Law>& b, int count, double* __restrict buffer,
-             double* __restrict history, double dt) {
+  void flush(ParticleStore& s, const PairList& pl, double lx, double ly, PairBlock<Law>& b,
+             int count, double* __restrict buffer, double* __restrict history, double dt) {
     const GrainKin* __restrict kin = m_kin.data();
     {
       const PairLanes<Law> lanes(b);
       for (int c = 0; c < count; ++c)
-        gather(kin[b.lo[c]], kin[b.hi[c]], c, history, lanes);
+        gather(kin, pl, lx, ly, c, history, lanes);
     }
     evaluate_block<Law>(b, count, m_params, dt);
     for (int c = 0; c < count; ++c)
@@ -339,7 +350,7 @@ private:
           const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
           const int row_length = static_cast<int>(row_end - row_begin);
           if (count + row_length > block->capacity) {
-            flush(s, *block, count, buffer, history, dt);
+            flush(s, pl, lx, ly, *block, count, buffer, history, dt);
             count = 0;
             if (row_length > block->capacity) { // a big grain among small ones
               block = std::make_unique<PairBlock<Law>>(row_length);
@@ -359,7 +370,7 @@ private:
                               touching, count, lanes);
           }
         }
-        flush(s, *block, count, buffer, history, dt);
+        flush(s, pl, lx, ly, *block, count, buffer, history, dt);
         // Smoothed, so that one slow step (another process) does not swing the split.
         m_group_time[grp] = 0.5 * m_group_time[grp] + 0.5 * (omp_get_wtime() - started);
       }
@@ -543,7 +554,11 @@ private:
   }
 
   static constexpr int kBlockContacts = 256;
-  static constexpr std::size_t kGroups = 16, kMinGroupRows = 512;
+  // 8 groups, not 16 as until 2026-12-16: fewer pairs cross into a later
+  // group, so fewer go through a buffer slot and the reduction. Measured 10-20 %
+  // faster on the peers' bed and incline (2 threads), though 8 groups balance
+  // less well over 2 threads than 16.
+  static constexpr std::size_t kGroups = 8, kMinGroupRows = 512;
   static constexpr std::uint32_t kInGroup = std::numeric_limits<std::uint32_t>::max();
   Params m_params;
   bool m_indexed = false;                         // the cross-group index fits the lists

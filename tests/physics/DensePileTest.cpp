@@ -1,7 +1,7 @@
 // Hard case: a dense pile of 10,000 grains at rest for 2e5 steps
 // (tests/scenes/hard/dense_pile.toml). Four CTest tests chained by fixtures,
 // so that each stays under two minutes: DensePile.Pours pours the pile for
-// 1e5 steps; DensePile.Settles continues until it is settled and saves its
+// 1.5e5 steps; DensePile.Settles continues until it is settled and saves its
 // state; DensePile.AtRestFirstHalf continues from it for 1e5 steps and saves
 // its state and energies; DensePile.AtRestSecondHalf runs the other 1e5 steps
 // and judges the whole 2e5. All run on 2 threads (PROCESSORS 2 in
@@ -16,6 +16,11 @@
 //   in a row, 5000 steps apart. One check below the bound is not enough: a
 //   pile can pass it and still rearrange, its energy rising above the bound
 //   tens of thousands of steps later (seen under another summation order).
+// - The step at which the pile meets that criterion is one chaotic
+//   trajectory's, and it moves with the order in which each grain's forces are
+//   summed: 155,000 under one order, 215,000 under another (docs/hard-cases.md).
+//   So the settling may take up to 3e5 steps in all (0.43 s): a budget of run
+//   time, not a bound on the physics, which the bounds above are.
 #include "scene/Build.hpp"
 #include "scene/SceneSpec.hpp"
 
@@ -34,7 +39,7 @@ namespace {
 constexpr double kAtRestKe = 1e-9;             // [J]
 constexpr double kSettledKe = 0.1 * kAtRestKe; // [J]
 constexpr int kSettledChecks = 3;
-constexpr std::int64_t kPourSteps = 100000;
+constexpr std::int64_t kPourSteps = 150000, kSettleCap = 300000;
 const char* const kPoured = "/tmp/hf_dense_pile_poured.state";
 const char* const kState = "/tmp/hf_dense_pile.state";
 
@@ -60,8 +65,8 @@ BuiltScene resumed_pile(const char* state) {
   return b;
 }
 
-// Poured from its lattice, the grains fall a few mm and pile up: 1e5 steps
-// (0.14 s), in a test of its own so that each test stays under two minutes.
+// Poured from its lattice, the grains fall a few mm and pile up: 1.5e5 steps
+// (0.21 s), in a test of its own so that each test stays under two minutes.
 TEST(DensePile, Pours) {
   omp_set_num_threads(2);
   BuiltScene b = pile();
@@ -86,9 +91,8 @@ TEST(DensePile, Settles) {
   ASSERT_EQ(sim.step_count(), kPourSteps);
   double ke = kinetic(sim.particles());
   int quiet = 0; // checks in a row below the settled bound
-  // At most 2e5 steps in all (0.29 s); the pile was measured to meet the
-  // criterion at step 160,000.
-  while (sim.step_count() < 200000 && quiet < kSettledChecks) {
+  // At most kSettleCap steps in all (see the top).
+  while (sim.step_count() < kSettleCap && quiet < kSettledChecks) {
     sim.step(5000);
     ke = kinetic(sim.particles());
     quiet = ke < kSettledKe ? quiet + 1 : 0;
