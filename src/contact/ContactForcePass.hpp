@@ -13,6 +13,7 @@
 #include "contact/ContactLaw.hpp"
 #include "contact/ContactPass.hpp"
 #include "contact/PairBlock.hpp"
+#include "contact/RowTest.hpp"
 #include "core/BinaryIO.hpp"
 
 #include <cmath>
@@ -62,7 +63,7 @@ public:
   }
   std::size_t buffer_bytes() const override {
     return m_buffer.capacity() * sizeof(double) + m_touching.capacity() +
-           m_kin.capacity() * sizeof(GrainKin) +
+           m_pos.capacity() * sizeof(GrainPos) + m_motion.capacity() * sizeof(GrainMotion) +
            (m_cross_rev.capacity() + m_cross_rev_start.capacity() +
             m_group_cross_start.capacity()) *
                sizeof(std::uint32_t);
@@ -86,73 +87,43 @@ private:
   static constexpr int kRoll = Law::has_tangential ? 7 : 3;
   static constexpr int B = 3 + (Law::has_tangential ? 4 : 0) + (Law::has_rolling ? 3 : 0);
 
-  // Stage 1a for one pair, without a branch on the outcome (a coin toss in a
-  // dense packing): the pair's entry, row and buffer slot go into the block at
-  // `count`, which advances only if the pair touches (the gather works its
-  // geometry out again, for the contacts only). touching[k] says whether pair
-  // k touched at its last step: a contact that broke forgets its history (and
-  // zeroes its buffer slot, if it has one); a pair that stays apart writes
-  // nothing. A pair whose partner is in a later group (j >= group_end) takes
-  // the next buffer slot, `cross`.
-  static int test_pair(const GrainKin& gi, const GrainKin& gj, std::uint32_t i, std::uint32_t j,
-                       double dx, double dy, std::uint32_t k, std::uint32_t group_end,
-                       std::uint32_t& cross, double* __restrict buffer, double* __restrict history,
-                       std::uint8_t* __restrict touching, int count, const PairLanes<Law>& b) {
-    const double dz = gi.z - gj.z;
-    const double rsq = dx * dx + dy * dy + dz * dz;
-    const double sum_r = gi.r + gj.r;
-    const bool touches = rsq < sum_r * sum_r;
-    const bool is_cross = j >= group_end;
-    const std::uint32_t slot = is_cross ? cross : kInGroup;
-    cross += is_cross;
-    if (touching[k] && !touches) { // rare: the contact just broke
-      if (is_cross)
-        for (int q = 0; q < B; ++q)
-          buffer[std::size_t(slot) * B + q] = 0.0;
-      for (int q = 0; q < H; ++q)
-        history[std::size_t(k) * H + q] = 0.0;
-    }
-    touching[k] = touches;
-    b.entry[count] = k;
-    b.lo[count] = i;
-    b.slot[count] = slot;
-    return count + touches;
-  }
-
-  // Stage 1b for a contact found by test_pair: its geometry again (the same
-  // operations as the test, so the same numbers), kinematics and history.
-  static void gather(const GrainKin* __restrict kin, const PairList& pl, double lx, double ly,
-                     int c, const double* __restrict history, const PairLanes<Law>& b) {
-    const std::uint32_t k = b.entry[c], j = pl.partner[k];
-    const GrainKin& gi = kin[b.lo[c]];
-    const GrainKin& gj = kin[j];
+  // Stage 1b for a contact found by the row test (contact/RowTest.hpp): its geometry again (the
+  // same operations as the test, so the same numbers), kinematics and history.
+  static void gather(const GrainPos* __restrict pos, const GrainMotion* __restrict motion,
+                     const PairList& pl, double lx, double ly, int c,
+                     const double* __restrict history, const PairLanes<Law>& b) {
+    const std::uint32_t k = b.entry[c], i = b.lo[c], j = pl.partner[k];
+    const GrainPos& pi = pos[i];
+    const GrainPos& pj = pos[j];
     b.hi[c] = j;
-    double dx = gi.x - gj.x, dy = gi.y - gj.y;
+    double dx = pi.x - pj.x, dy = pi.y - pj.y;
     if constexpr (Periodic) {
       dx += pl.shift_x[k] * lx;
       dy += pl.shift_y[k] * ly;
     }
-    const double dz = gi.z - gj.z;
+    const double dz = pi.z - pj.z;
     b.dx[c] = dx;
     b.dy[c] = dy;
     b.dz[c] = dz;
     b.rsq[c] = dx * dx + dy * dy + dz * dz;
-    b.sum_r[c] = gi.r + gj.r;
+    b.sum_r[c] = pi.r + pj.r;
+    const GrainMotion& gi = motion[i];
+    const GrainMotion& gj = motion[j];
     b.vrx[c] = gi.vx - gj.vx;
     b.vry[c] = gi.vy - gj.vy;
     b.vrz[c] = gi.vz - gj.vz;
     b.inv_mass_sum[c] = gi.inv_m + gj.inv_m;
     if constexpr (Law::has_tangential) {
-      b.sx[c] = gi.r * gi.wx + gj.r * gj.wx;
-      b.sy[c] = gi.r * gi.wy + gj.r * gj.wy;
-      b.sz[c] = gi.r * gi.wz + gj.r * gj.wz;
+      b.sx[c] = pi.r * gi.wx + pj.r * gj.wx;
+      b.sy[c] = pi.r * gi.wy + pj.r * gj.wy;
+      b.sz[c] = pi.r * gi.wz + pj.r * gj.wz;
     }
     if constexpr (Law::has_rolling) {
       b.wrx[c] = gi.wx - gj.wx;
       b.wry[c] = gi.wy - gj.wy;
       b.wrz[c] = gi.wz - gj.wz;
-      b.r_lo[c] = gi.r;
-      b.r_hi[c] = gj.r;
+      b.r_lo[c] = pi.r;
+      b.r_hi[c] = pj.r;
       b.inv_inertia_sum[c] = gi.inv_i + gj.inv_i;
     }
     if constexpr (H > 0)
@@ -180,11 +151,11 @@ private:
   // n and F_t both change sign for the partner, so n x F_t does not.
   void flush(ParticleStore& s, const PairList& pl, double lx, double ly, PairBlock<Law>& b,
              int count, double* __restrict buffer, double* __restrict history, double dt) {
-    const GrainKin* __restrict kin = m_kin.data();
+    const GrainPos* __restrict pos = m_pos.data();
     {
       const PairLanes<Law> lanes(b);
       for (int c = 0; c < count; ++c)
-        gather(kin, pl, lx, ly, c, history, lanes);
+        gather(pos, m_motion.data(), pl, lx, ly, c, history, lanes);
     }
     evaluate_block<Law>(b, count, m_params, dt);
     for (int c = 0; c < count; ++c)
@@ -206,7 +177,7 @@ private:
       fy[i] += b.fy[c];
       fz[i] += b.fz[c];
       if constexpr (Law::has_tangential) {
-        const double lever = kin[i].r - 0.5 * b.delta[c]; // [m]
+        const double lever = pos[i].r - 0.5 * b.delta[c]; // [m]
         tx[i] -= lever * b.gx[c];
         ty[i] -= lever * b.gy[c];
         tz[i] -= lever * b.gz[c];
@@ -222,7 +193,7 @@ private:
         fy[j] -= b.fy[c];
         fz[j] -= b.fz[c];
         if constexpr (Law::has_tangential) {
-          const double lever = kin[j].r - 0.5 * b.delta[c]; // [m]
+          const double lever = pos[j].r - 0.5 * b.delta[c]; // [m]
           tx[j] -= lever * b.gx[c];
           ty[j] -= lever * b.gy[c];
           tz[j] -= lever * b.gz[c];
@@ -296,7 +267,7 @@ private:
     if (m_buffer.capacity() < need) m_buffer.reserve(need * 17 / 16);
     m_buffer.assign(need, 0.0);
     // Every pair may have touched: the first pass forgets the history of those apart.
-    m_touching.assign(pl.pairs(), 1);
+    m_touching.assign(pl.pairs() + kRowTestPad, 1);
     m_indexed = true;
   }
 
@@ -320,18 +291,25 @@ private:
     for (int t = 0; t <= threads; ++t)
       m_rows.first[std::size_t(t)] =
           std::min(n, group_at_work(std::size_t(t), std::size_t(threads)) * rows);
-    m_kin.resize(n);
-    GrainKin* __restrict kin = m_kin.data();
+    m_pos.resize(n);
+    m_motion.resize(n);
+    GrainPos* __restrict pos = m_pos.data();
+    GrainMotion* __restrict motion = m_motion.data();
 #pragma omp parallel num_threads(threads) if (threads > 1)
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
       // Each thread packs the grains of its own rows.
-      for (std::size_t i = m_rows.first[t]; i < m_rows.first[t + 1]; ++i)
-        kin[i] = {s.x[i],  s.y[i],        s.z[i],  s.radius[i], s.vx[i], s.vy[i],
-                  s.vz[i], s.inv_mass[i], s.wx[i], s.wy[i],     s.wz[i], s.inv_inertia[i]};
+      for (std::size_t i = m_rows.first[t]; i < m_rows.first[t + 1]; ++i) {
+        pos[i] = {s.x[i], s.y[i], s.z[i], s.radius[i]};
+        motion[i] = {s.vx[i], s.vy[i], s.vz[i], s.inv_mass[i],
+                     s.wx[i], s.wy[i], s.wz[i], s.inv_inertia[i]};
+      }
 #pragma omp barrier
       std::unique_ptr<PairBlock<Law>>& block = m_blocks[t];
-      PairLanes<Law> lanes(*block);
+      const auto lanes_of = [&](PairBlock<Law>& b) {
+        return RowTestOut{b.entry.data(), b.lo.data(), b.slot.data(), touching, history, buffer};
+      };
+      RowTestOut out = lanes_of(*block);
       // Each thread takes a contiguous run of groups, about its share of the
       // time the groups took at the last passes: mostly the same run from step
       // to step, so its grains stay in its core's cache.
@@ -341,6 +319,7 @@ private:
       for (std::size_t grp = first_group; grp < last_group; ++grp) {
         const std::size_t begin = grp * rows, end = std::min(n, begin + rows);
         const std::uint32_t group_end = static_cast<std::uint32_t>(end);
+        const RowTestIn in{pos, &pl, lx, ly, group_end, kInGroup};
         for (std::size_t i = begin; i < end; ++i) // each grain's weight first [N]
           store_load(s, i, s.mass[i] * g.x(), s.mass[i] * g.y(), s.mass[i] * g.z(), 0, 0, 0);
         const double started = omp_get_wtime();
@@ -354,21 +333,11 @@ private:
             count = 0;
             if (row_length > block->capacity) { // a big grain among small ones
               block = std::make_unique<PairBlock<Law>>(row_length);
-              lanes = PairLanes<Law>(*block);
+              out = lanes_of(*block);
             }
           }
           const std::uint32_t row = static_cast<std::uint32_t>(i);
-          const GrainKin& gi = kin[i];
-          for (std::uint32_t k = row_begin; k < row_end; ++k) {
-            const std::uint32_t j = pl.partner[k];
-            double dx = gi.x - kin[j].x, dy = gi.y - kin[j].y;
-            if constexpr (Periodic) {
-              dx += pl.shift_x[k] * lx;
-              dy += pl.shift_y[k] * ly;
-            }
-            count = test_pair(gi, kin[j], row, j, dx, dy, k, group_end, cross, buffer, history,
-                              touching, count, lanes);
-          }
+          count = test_row<Periodic, B, H>(in, row, row_begin, row_end, cross, out, count);
         }
         flush(s, pl, lx, ly, *block, count, buffer, history, dt);
         // Smoothed, so that one slow step (another process) does not swing the split.
@@ -571,7 +540,8 @@ private:
   RowSplit m_rows;                  // thread t's rows, a run of whole groups
   std::vector<std::uint32_t> m_cross_rev_start, m_cross_rev; // each partner's slots, row order
   std::vector<std::uint8_t> m_touching; // per pair: touched at the last pass (or unknown)
-  std::vector<GrainKin> m_kin;          // the grains, packed for the pass
+  std::vector<GrainPos> m_pos;          // positions and radii, packed for the pass
+  std::vector<GrainMotion> m_motion;    // velocities and inverse masses, the same
   std::vector<std::unique_ptr<PairBlock<Law>>> m_blocks; // one per thread
   std::vector<double> m_pair_history;
   std::vector<double> m_wall_history;

@@ -18,15 +18,23 @@
 
 namespace hf {
 
-// One grain's state as the pair pass reads it, packed in 96 bytes (copied
-// from the particle store at the start of each pass): a partner's test reads
-// one cache line, its kinematics two, where the store's separate arrays would
-// cost a line each.
-struct alignas(32) GrainKin {
-  double x, y, z, r;        // [m]
+// One grain's state as the pair pass reads it, copied from the particle store
+// at the start of each pass in two packed arrays: the candidate test reads a
+// partner's position and radius (32 bytes, two grains to a cache line, so the
+// partners of a few hundred rows stay in the core's first-level cache), and
+// the gather reads the motion of the pairs that touch (one line each), where
+// the store's separate arrays would cost a line per quantity.
+struct alignas(32) GrainPos {
+  double x, y, z, r; // [m]
+};
+struct alignas(64) GrainMotion {
   double vx, vy, vz, inv_m; // [m/s], [1/kg]
   double wx, wy, wz, inv_i; // [rad/s], [1/(kg m^2)]
 };
+
+// Lanes to spare at the end of a block's entry, lo and slot, and of the pair
+// pass's touching flags: the row test (contact/RowTest.hpp) writes four at a time.
+inline constexpr int kRowTestPad = 4;
 
 template <class Law> struct PairBlock {
   static constexpr int H = Law::history_size;
@@ -41,10 +49,10 @@ template <class Law> struct PairBlock {
         a->resize(capacity);
     for (auto& a : history)
       a.resize(capacity);
-    entry.resize(capacity);
-    lo.resize(capacity);
+    entry.resize(capacity + kRowTestPad);
+    lo.resize(capacity + kRowTestPad);
     hi.resize(capacity);
-    slot.resize(capacity);
+    slot.resize(capacity + kRowTestPad);
   }
   int capacity;
   // Stage 1 inputs for the pair (i, j) of the half list, i = lo < j = hi.

@@ -1,0 +1,232 @@
+#pragma once
+// Stage 1a of the pair pass (contact/ContactForcePass.hpp): the candidate test
+// of one row of the half pair list, without a branch on which pairs touch (a
+// coin toss in a dense packing). Each touching pair's entry, row and buffer
+// slot go into the block at `count`, which advances only for them (the gather
+// works their geometry out again). touching[k] says whether pair k touched at
+// its last step: a contact that broke forgets its history and zeroes its
+// buffer slot, if it has one; a pair that stays apart writes nothing. A pair
+// whose partner is in a later group (j >= group_end) takes the next buffer
+// slot, `cross`, in list order.
+//
+// Two versions: one pair at a time, and four at a time with AVX2 (x86-64-v3).
+// Both do the same IEEE operations in the same order (dx = x_i - x_j [+ shift
+// L], rsq = (dx dx + dy dy) + dz dz, touching if rsq < (R_i + R_j)^2; FP
+// contraction is off), so they find the same contacts and fill the block
+// alike (tests/unit/RowTestTest.cpp): results do not depend on which runs.
+// The AVX2 one writes four lanes of entry, lo and slot per chunk of four pairs
+// and advances count by those that touch (a compress through a shuffle table),
+// so the block's arrays have kRowTestPad lanes to spare (contact/PairBlock.hpp);
+// it reads and writes touching[] four bytes at a time, so that has as many.
+#include "contact/PairBlock.hpp"
+#include "neighbor/NeighborList.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+
+#if defined(__AVX2__) && defined(__BMI2__)
+#include <immintrin.h>
+#define HF_ROW_TEST_AVX2 1
+#endif
+
+namespace hf {
+
+// What the row test reads: the packed grains, the list, the periodic box's
+// lengths [m] (if any), the group's end and the slot that means "in the group".
+struct RowTestIn {
+  const GrainPos* pos;
+  const PairList* pl;
+  double lx, ly;
+  std::uint32_t group_end, in_group;
+};
+
+// Where the row test writes: the block's lanes and the pass's state per pair.
+struct RowTestOut {
+  std::uint32_t* entry; // the contact's pair in the list
+  std::uint32_t* lo;    // its row
+  std::uint32_t* slot;  // its buffer slot, or in_group
+  std::uint8_t* touching;
+  double* history; // H per pair
+  double* buffer;  // B per cross-group pair
+};
+
+// Row i's pairs [k_begin, k_end), one at a time; returns the new count.
+template <bool Periodic, int B, int H>
+inline int test_row_scalar(const RowTestIn& in, std::uint32_t i, std::uint32_t k_begin,
+                           std::uint32_t k_end, std::uint32_t& cross, const RowTestOut& out,
+                           int count) {
+  std::uint8_t* __restrict touching = out.touching;
+  const GrainPos& gi = in.pos[i];
+  for (std::uint32_t k = k_begin; k < k_end; ++k) {
+    const std::uint32_t j = in.pl->partner[k];
+    const GrainPos& gj = in.pos[j];
+    double dx = gi.x - gj.x, dy = gi.y - gj.y;
+    if constexpr (Periodic) {
+      dx += in.pl->shift_x[k] * in.lx;
+      dy += in.pl->shift_y[k] * in.ly;
+    }
+    const double dz = gi.z - gj.z;
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double sum_r = gi.r + gj.r;
+    const bool touches = rsq < sum_r * sum_r;
+    const bool is_cross = j >= in.group_end;
+    const std::uint32_t slot = is_cross ? cross : in.in_group;
+    cross += is_cross;
+    if (touching[k] && !touches) { // rare: the contact just broke
+      if (is_cross)
+        for (int q = 0; q < B; ++q)
+          out.buffer[std::size_t(slot) * B + q] = 0.0;
+      for (int q = 0; q < H; ++q)
+        out.history[std::size_t(k) * H + q] = 0.0;
+    }
+    touching[k] = touches;
+    out.entry[count] = k;
+    out.lo[count] = i;
+    out.slot[count] = slot;
+    count += touches;
+  }
+  return count;
+}
+
+#ifdef HF_ROW_TEST_AVX2
+namespace row_test {
+
+// For each 4-bit mask, the pshufb control that packs the 32-bit lanes set in
+// it to the front, in order.
+inline const std::array<std::array<std::uint8_t, 16>, 16> kCompress = [] {
+  std::array<std::array<std::uint8_t, 16>, 16> t{};
+  for (int m = 0; m < 16; ++m) {
+    int out = 0;
+    for (int l = 0; l < 4; ++l)
+      if (m >> l & 1) {
+        for (int b = 0; b < 4; ++b)
+          t[m][4 * out + b] = static_cast<std::uint8_t>(4 * l + b);
+        ++out;
+      }
+    for (; out < 4; ++out)
+      for (int b = 0; b < 4; ++b)
+        t[m][4 * out + b] = 0x80; // zero
+  }
+  return t;
+}();
+
+// For each 4-bit mask, lane l holds the number of set bits below l.
+inline const std::array<std::array<std::uint32_t, 4>, 16> kPrefix = [] {
+  std::array<std::array<std::uint32_t, 4>, 16> t{};
+  for (int m = 0; m < 16; ++m)
+    for (int l = 0; l < 4; ++l)
+      t[m][l] = static_cast<std::uint32_t>(__builtin_popcount(m & ((1 << l) - 1)));
+  return t;
+}();
+
+} // namespace row_test
+
+// The same, four pairs at a time.
+template <bool Periodic, int B, int H>
+inline int test_row_avx2(const RowTestIn& in, std::uint32_t i, std::uint32_t k_begin,
+                         std::uint32_t k_end, std::uint32_t& cross, const RowTestOut& out,
+                         int count) {
+  const GrainPos* __restrict pos = in.pos;
+  const PairList& pl = *in.pl;
+  const double lx = in.lx, ly = in.ly;
+  const std::uint32_t group_end = in.group_end, in_group = in.in_group;
+  std::uint32_t* __restrict entry = out.entry;
+  std::uint32_t* __restrict lo = out.lo;
+  std::uint32_t* __restrict slot = out.slot;
+  std::uint8_t* __restrict touching = out.touching;
+  const GrainPos& gi = pos[i];
+  const __m256d xi = _mm256_set1_pd(gi.x), yi = _mm256_set1_pd(gi.y), zi = _mm256_set1_pd(gi.z),
+                ri = _mm256_set1_pd(gi.r);
+  const __m128i row = _mm_set1_epi32(static_cast<int>(i));
+  const __m128i last_in_group = _mm_set1_epi32(static_cast<int>(group_end) - 1);
+  const __m128i none = _mm_set1_epi32(static_cast<int>(in_group));
+  const std::uint32_t* partner = pl.partner.data();
+  for (std::uint32_t k = k_begin; k < k_end; k += 4) {
+    const std::uint32_t last = k_end - 1;
+    const std::uint32_t k1 = std::min(k + 1, last), k2 = std::min(k + 2, last),
+                        k3 = std::min(k + 3, last);
+    const std::uint32_t j0 = partner[k], j1 = partner[k1], j2 = partner[k2], j3 = partner[k3];
+    const unsigned valid = (1u << std::min<std::uint32_t>(4, k_end - k)) - 1;
+    // pos[j] = (x, y, z, r) for the four partners, transposed into x, y, z, r.
+    const __m256d p0 = _mm256_load_pd(&pos[j0].x), p1 = _mm256_load_pd(&pos[j1].x),
+                  p2 = _mm256_load_pd(&pos[j2].x), p3 = _mm256_load_pd(&pos[j3].x);
+    const __m256d t0 = _mm256_unpacklo_pd(p0, p1), t1 = _mm256_unpackhi_pd(p0, p1),
+                  t2 = _mm256_unpacklo_pd(p2, p3), t3 = _mm256_unpackhi_pd(p2, p3);
+    const __m256d xj = _mm256_permute2f128_pd(t0, t2, 0x20),
+                  zj = _mm256_permute2f128_pd(t0, t2, 0x31),
+                  yj = _mm256_permute2f128_pd(t1, t3, 0x20),
+                  rj = _mm256_permute2f128_pd(t1, t3, 0x31);
+    __m256d dx = _mm256_sub_pd(xi, xj), dy = _mm256_sub_pd(yi, yj);
+    if constexpr (Periodic) {
+      const std::int8_t* sx = pl.shift_x.data();
+      const std::int8_t* sy = pl.shift_y.data();
+      const __m256d shx = _mm256_setr_pd(sx[k], sx[k1], sx[k2], sx[k3]);
+      const __m256d shy = _mm256_setr_pd(sy[k], sy[k1], sy[k2], sy[k3]);
+      dx = _mm256_add_pd(dx, _mm256_mul_pd(shx, _mm256_set1_pd(lx)));
+      dy = _mm256_add_pd(dy, _mm256_mul_pd(shy, _mm256_set1_pd(ly)));
+    }
+    const __m256d dz = _mm256_sub_pd(zi, zj);
+    const __m256d rsq = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                      _mm256_mul_pd(dz, dz));
+    const __m256d sum_r = _mm256_add_pd(ri, rj);
+    const unsigned touches = static_cast<unsigned>(_mm256_movemask_pd(
+                                 _mm256_cmp_pd(rsq, _mm256_mul_pd(sum_r, sum_r), _CMP_LT_OQ))) &
+                             valid;
+    // Cross-group pairs (j >= group_end) take the next slots in list order.
+    const __m128i js = _mm_setr_epi32(static_cast<int>(j0), static_cast<int>(j1),
+                                      static_cast<int>(j2), static_cast<int>(j3));
+    const __m128i is_cross = _mm_cmpgt_epi32(js, last_in_group);
+    const unsigned cross_mask =
+        static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(is_cross))) & valid;
+    const __m128i prefix =
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(row_test::kPrefix[cross_mask].data()));
+    const __m128i slots = _mm_blendv_epi8(
+        none, _mm_add_epi32(_mm_set1_epi32(static_cast<int>(cross)), prefix), is_cross);
+    cross += static_cast<std::uint32_t>(__builtin_popcount(cross_mask));
+    // The touching flags of the four pairs (bytes past the row are kept).
+    std::uint32_t flags;
+    std::memcpy(&flags, touching + k, 4);
+    const unsigned was = static_cast<unsigned>(_pext_u32(flags, 0x01010101u));
+    const std::uint32_t valid_bytes = _pdep_u32(valid, 0x01010101u) * 0xffu;
+    flags = (flags & ~valid_bytes) | _pdep_u32(touches, 0x01010101u);
+    std::memcpy(touching + k, &flags, 4);
+    if (unsigned broke = was & ~touches & valid) { // rare: contacts just broke
+      alignas(16) std::uint32_t slot_of[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(slot_of), slots);
+      for (; broke; broke &= broke - 1) {
+        const int l = __builtin_ctz(broke);
+        if (slot_of[l] != in_group)
+          for (int q = 0; q < B; ++q)
+            out.buffer[std::size_t(slot_of[l]) * B + q] = 0.0;
+        for (int q = 0; q < H; ++q)
+          out.history[std::size_t(k + l) * H + q] = 0.0;
+      }
+    }
+    // The touching lanes, packed to the front, at `count`.
+    const __m128i pack =
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(row_test::kCompress[touches].data()));
+    const __m128i entries =
+        _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), _mm_setr_epi32(0, 1, 2, 3));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(entry + count), _mm_shuffle_epi8(entries, pack));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(slot + count), _mm_shuffle_epi8(slots, pack));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(lo + count), row);
+    count += __builtin_popcount(touches);
+  }
+  return count;
+}
+#endif
+
+// The row test the pass uses: four at a time where the build targets AVX2.
+template <bool Periodic, int B, int H>
+inline int test_row(const RowTestIn& in, std::uint32_t i, std::uint32_t k_begin,
+                    std::uint32_t k_end, std::uint32_t& cross, const RowTestOut& out, int count) {
+#ifdef HF_ROW_TEST_AVX2
+  return test_row_avx2<Periodic, B, H>(in, i, k_begin, k_end, cross, out, count);
+#else
+  return test_row_scalar<Periodic, B, H>(in, i, k_begin, k_end, cross, out, count);
+#endif
+}
+
+} // namespace hf
