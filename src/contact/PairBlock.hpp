@@ -20,10 +20,10 @@ namespace hf {
 
 // One grain's state as the pair pass reads it, copied from the particle store
 // at the start of each pass in two packed arrays: the candidate test reads a
-// partner's position and radius (32 bytes, two grains to a cache line, so the
-// partners of a few hundred rows stay in the core's first-level cache), and
-// the gather reads the motion of the pairs that touch (one line each), where
-// the store's separate arrays would cost a line per quantity.
+// partner's position and radius (32 bytes, two grains to a cache line, one
+// aligned AVX2 load), and the gather reads the motion of the pairs that touch
+// (one line each), where the store's separate arrays would cost a line per
+// quantity.
 struct alignas(32) GrainPos {
   double x, y, z, r; // [m]
 };

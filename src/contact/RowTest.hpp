@@ -95,7 +95,7 @@ namespace row_test {
 
 // For each 4-bit mask, the pshufb control that packs the 32-bit lanes set in
 // it to the front, in order.
-inline const std::array<std::array<std::uint8_t, 16>, 16> kCompress = [] {
+inline constexpr std::array<std::array<std::uint8_t, 16>, 16> kCompress = [] {
   std::array<std::array<std::uint8_t, 16>, 16> t{};
   for (int m = 0; m < 16; ++m) {
     int out = 0;
@@ -113,7 +113,7 @@ inline const std::array<std::array<std::uint8_t, 16>, 16> kCompress = [] {
 }();
 
 // For each 4-bit mask, lane l holds the number of set bits below l.
-inline const std::array<std::array<std::uint32_t, 4>, 16> kPrefix = [] {
+inline constexpr std::array<std::array<std::uint32_t, 4>, 16> kPrefix = [] {
   std::array<std::array<std::uint32_t, 4>, 16> t{};
   for (int m = 0; m < 16; ++m)
     for (int l = 0; l < 4; ++l)
