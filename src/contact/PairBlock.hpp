@@ -35,6 +35,9 @@ struct alignas(64) GrainMotion {
 // Lanes to spare at the end of a block's entry, lo and slot, and of the pair
 // pass's touching flags: the row test (contact/RowTest.hpp) writes four at a time.
 inline constexpr int kRowTestPad = 4;
+// How many contacts ahead the gather prefetches a partner's motion; the
+// block's hi has as many lanes to spare.
+inline constexpr int kAhead = 16;
 
 template <class Law> struct PairBlock {
   static constexpr int H = Law::history_size;
@@ -51,7 +54,7 @@ template <class Law> struct PairBlock {
       a.resize(capacity);
     entry.resize(capacity + kRowTestPad);
     lo.resize(capacity + kRowTestPad);
-    hi.resize(capacity);
+    hi.resize(capacity + kAhead);
     slot.resize(capacity + kRowTestPad);
   }
   int capacity;
