@@ -87,24 +87,19 @@ private:
   static constexpr int kRoll = Law::has_tangential ? 7 : 3;
   static constexpr int B = 3 + (Law::has_tangential ? 4 : 0) + (Law::has_rolling ? 3 : 0);
 
-  // Stage 1b for a contact found by the row test (contact/RowTest.hpp): its geometry again (the
-  // same operations as the test, so the same numbers), kinematics and history.
+  // Stage 1b for a contact found by the row test (contact/RowTest.hpp): its
+  // geometry again (pair_offset, the test's own formula), kinematics and history.
   static void gather(const GrainPos* __restrict pos, const GrainMotion* __restrict motion,
                      const PairList& pl, double lx, double ly, int c,
                      const double* __restrict history, const PairLanes<Law>& b) {
     const std::uint32_t k = b.entry[c], i = b.lo[c], j = b.hi[c];
     const GrainPos& pi = pos[i];
     const GrainPos& pj = pos[j];
-    double dx = pi.x - pj.x, dy = pi.y - pj.y;
-    if constexpr (Periodic) {
-      dx += pl.shift_x[k] * lx;
-      dy += pl.shift_y[k] * ly;
-    }
-    const double dz = pi.z - pj.z;
-    b.dx[c] = dx;
-    b.dy[c] = dy;
-    b.dz[c] = dz;
-    b.rsq[c] = dx * dx + dy * dy + dz * dz;
+    const PairOffset d = pair_offset<Periodic>(pi, pj, pl, k, lx, ly);
+    b.dx[c] = d.dx;
+    b.dy[c] = d.dy;
+    b.dz[c] = d.dz;
+    b.rsq[c] = d.rsq();
     b.sum_r[c] = pi.r + pj.r;
     const GrainMotion& gi = motion[i];
     const GrainMotion& gj = motion[j];

@@ -52,6 +52,36 @@ struct RowTestOut {
   double* buffer;  // B per cross-group pair
 };
 
+// x_i - x_j for pair k [m], across its periodic image if any: the one
+// formula of the one-at-a-time test and of the gather, which works a
+// contact's geometry out again and must find the test's numbers.
+struct PairOffset {
+  double dx, dy, dz;
+  double rsq() const { return dx * dx + dy * dy + dz * dz; } // [m^2]
+};
+template <bool Periodic>
+inline PairOffset pair_offset(const GrainPos& gi, const GrainPos& gj, const PairList& pl,
+                              std::uint32_t k, double lx, double ly) {
+  double dx = gi.x - gj.x, dy = gi.y - gj.y;
+  if constexpr (Periodic) {
+    dx += pl.shift_x[k] * lx;
+    dy += pl.shift_y[k] * ly;
+  }
+  return {dx, dy, gi.z - gj.z};
+}
+
+// Pair k's contact just broke: it forgets its history (H doubles) and zeroes
+// its buffer slot (B doubles), if it has one.
+template <int B, int H>
+inline void forget_contact(const RowTestOut& out, std::uint32_t k, std::uint32_t slot,
+                           std::uint32_t in_group) {
+  if (slot != in_group)
+    for (int q = 0; q < B; ++q)
+      out.buffer[std::size_t(slot) * B + q] = 0.0;
+  for (int q = 0; q < H; ++q)
+    out.history[std::size_t(k) * H + q] = 0.0;
+}
+
 // Row i's pairs [k_begin, k_end), one at a time; returns the new count.
 template <bool Periodic, int B, int H>
 inline int test_row_scalar(const RowTestIn& in, std::uint32_t i, std::uint32_t k_begin,
@@ -62,25 +92,14 @@ inline int test_row_scalar(const RowTestIn& in, std::uint32_t i, std::uint32_t k
   for (std::uint32_t k = k_begin; k < k_end; ++k) {
     const std::uint32_t j = in.pl->partner[k];
     const GrainPos& gj = in.pos[j];
-    double dx = gi.x - gj.x, dy = gi.y - gj.y;
-    if constexpr (Periodic) {
-      dx += in.pl->shift_x[k] * in.lx;
-      dy += in.pl->shift_y[k] * in.ly;
-    }
-    const double dz = gi.z - gj.z;
-    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double rsq = pair_offset<Periodic>(gi, gj, *in.pl, k, in.lx, in.ly).rsq();
     const double sum_r = gi.r + gj.r;
     const bool touches = rsq < sum_r * sum_r;
     const bool is_cross = j >= in.group_end;
     const std::uint32_t slot = is_cross ? cross : in.in_group;
     cross += is_cross;
-    if (touching[k] && !touches) { // rare: the contact just broke
-      if (is_cross)
-        for (int q = 0; q < B; ++q)
-          out.buffer[std::size_t(slot) * B + q] = 0.0;
-      for (int q = 0; q < H; ++q)
-        out.history[std::size_t(k) * H + q] = 0.0;
-    }
+    if (touching[k] && !touches) // rare: the contact just broke
+      forget_contact<B, H>(out, k, slot, in.in_group);
     touching[k] = touches;
     out.entry[count] = k;
     out.lo[count] = i;
@@ -143,8 +162,8 @@ inline int test_row_avx2(const RowTestIn& in, std::uint32_t i, std::uint32_t k_b
   const __m128i last_in_group = _mm_set1_epi32(static_cast<int>(group_end) - 1);
   const __m128i none = _mm_set1_epi32(static_cast<int>(in_group));
   const std::uint32_t* partner = pl.partner.data();
+  const std::uint32_t last = k_end - 1;
   for (std::uint32_t k = k_begin; k < k_end; k += 4) {
-    const std::uint32_t last = k_end - 1;
     const std::uint32_t k1 = std::min(k + 1, last), k2 = std::min(k + 2, last),
                         k3 = std::min(k + 3, last);
     const std::uint32_t j0 = partner[k], j1 = partner[k1], j2 = partner[k2], j3 = partner[k3];
@@ -197,11 +216,7 @@ inline int test_row_avx2(const RowTestIn& in, std::uint32_t i, std::uint32_t k_b
       _mm_store_si128(reinterpret_cast<__m128i*>(slot_of), slots);
       for (; broke; broke &= broke - 1) {
         const int l = __builtin_ctz(broke);
-        if (slot_of[l] != in_group)
-          for (int q = 0; q < B; ++q)
-            out.buffer[std::size_t(slot_of[l]) * B + q] = 0.0;
-        for (int q = 0; q < H; ++q)
-          out.history[std::size_t(k + l) * H + q] = 0.0;
+        forget_contact<B, H>(out, k + l, slot_of[l], in_group);
       }
     }
     // The touching lanes, packed to the front, at `count`.
