@@ -13,6 +13,8 @@
 #include "contact/ContactLaw.hpp"
 #include "contact/ContactPass.hpp"
 #include "contact/PairBlock.hpp"
+#include "contact/PairGather.hpp"
+#include "contact/PairScatter.hpp"
 #include "contact/RowTest.hpp"
 #include "core/BinaryIO.hpp"
 
@@ -63,7 +65,8 @@ public:
   }
   std::size_t buffer_bytes() const override {
     return m_buffer.capacity() * sizeof(double) + m_touching.capacity() +
-           m_pos.capacity() * sizeof(GrainPos) + m_motion.capacity() * sizeof(GrainMotion) +
+           m_load.capacity() * sizeof(Load) + m_pos.capacity() * sizeof(GrainPos) +
+           m_motion.capacity() * sizeof(GrainMotion) +
            (m_cross_rev.capacity() + m_cross_rev_start.capacity() +
             m_group_cross_start.capacity()) *
                sizeof(std::uint32_t);
@@ -81,49 +84,16 @@ public:
 
 private:
   static constexpr int H = Law::history_size;
-  // Per-pair buffer: force on i (3); with a tangential role n x F_t (3) and
-  // delta/2 (1) for the lever arm R - delta/2; with a rolling role its torque (3).
-  static constexpr int kLever = 6;
-  static constexpr int kRoll = Law::has_tangential ? 7 : 3;
-  static constexpr int B = 3 + (Law::has_tangential ? 4 : 0) + (Law::has_rolling ? 3 : 0);
-
-  // Stage 1b for a contact found by the row test (contact/RowTest.hpp): its
-  // geometry again (pair_offset, the test's own formula), kinematics and history.
-  static void gather(const GrainPos* __restrict pos, const GrainMotion* __restrict motion,
-                     const PairList& pl, double lx, double ly, int c,
-                     const double* __restrict history, const PairLanes<Law>& b) {
-    const std::uint32_t k = b.entry[c], i = b.lo[c], j = b.hi[c];
-    const GrainPos& pi = pos[i];
-    const GrainPos& pj = pos[j];
-    const PairOffset d = pair_offset<Periodic>(pi, pj, pl, k, lx, ly);
-    b.dx[c] = d.dx;
-    b.dy[c] = d.dy;
-    b.dz[c] = d.dz;
-    b.rsq[c] = d.rsq();
-    b.sum_r[c] = pi.r + pj.r;
-    const GrainMotion& gi = motion[i];
-    const GrainMotion& gj = motion[j];
-    b.vrx[c] = gi.vx - gj.vx;
-    b.vry[c] = gi.vy - gj.vy;
-    b.vrz[c] = gi.vz - gj.vz;
-    b.inv_mass_sum[c] = gi.inv_m + gj.inv_m;
-    if constexpr (Law::has_tangential) {
-      b.sx[c] = pi.r * gi.wx + pj.r * gj.wx;
-      b.sy[c] = pi.r * gi.wy + pj.r * gj.wy;
-      b.sz[c] = pi.r * gi.wz + pj.r * gj.wz;
-    }
-    if constexpr (Law::has_rolling) {
-      b.wrx[c] = gi.wx - gj.wx;
-      b.wry[c] = gi.wy - gj.wy;
-      b.wrz[c] = gi.wz - gj.wz;
-      b.r_lo[c] = pi.r;
-      b.r_hi[c] = pj.r;
-      b.inv_inertia_sum[c] = gi.inv_i + gj.inv_i;
-    }
-    if constexpr (H > 0)
-      for (int q = 0; q < H; ++q)
-        b.history[q][c] = history[std::size_t(b.entry[c]) * H + q];
-  }
+  static constexpr int B = SlotLayout<Law>::size;
+  static constexpr int kLever = SlotLayout<Law>::lever, kRoll = SlotLayout<Law>::roll;
+  using Load = GrainLoad<Law::produces_torque>;
+  // The four-wide gather and scatter (contact/PairGather.hpp, PairScatter.hpp)
+  // serve the laws with a tangential role and no rolling one.
+#ifdef HF_ROW_TEST_AVX2
+  static constexpr bool kFourWide = Law::has_tangential && !Law::has_rolling;
+#else
+  static constexpr bool kFourWide = false;
+#endif
 
   // A grain's force [N] and, if the law makes any, torque [N m].
   static void store_load(ParticleStore& s, std::size_t i, double fx, double fy, double fz,
@@ -139,12 +109,10 @@ private:
   }
 
   // Stages 1b to 3: the block's kinematics gathered, the law over the block,
-  // each contact's history home, and its loads in list order: on the row's grain i (force F, torque
-  // -(R_i - delta/2) n x F_t plus the rolling torque), and the opposite on the
-  // partner j, directly if j is in the group, else through its buffer slot.
-  // n and F_t both change sign for the partner, so n x F_t does not.
-  void flush(ParticleStore& s, const PairList& pl, double lx, double ly, PairBlock<Law>& b,
-             int count, double* __restrict buffer, double* __restrict history, double dt) {
+  // each contact's history home, and its loads added up in list order
+  // (contact/PairScatter.hpp).
+  void flush(const PairList& pl, double lx, double ly, PairBlock<Law>& b, int count,
+             double* __restrict buffer, double* __restrict history, double dt) {
     const GrainPos* __restrict pos = m_pos.data();
     {
       const PairLanes<Law> lanes(b);
@@ -152,79 +120,45 @@ private:
       // The partners first, so that the gather can prefetch a partner's motion
       // kAhead contacts early (perf puts most of the gather's samples on that load;
       // measured 7-8 % faster on the peers' bed, 8 or 16 ahead). Lanes past the
-      // block point at grain 0.
+      // block point at grain 0 and pair 0.
       for (int c = 0; c < count; ++c)
         lanes.hi[c] = pl.partner[lanes.entry[c]];
-      for (int c = count; c < count + kAhead; ++c)
+      for (int c = count; c < count + kAhead + kRowTestPad; ++c)
         lanes.hi[c] = 0;
-      for (int c = 0; c < count; ++c) {
-        __builtin_prefetch(&motion[lanes.hi[c + kAhead]]);
-        gather(pos, motion, pl, lx, ly, c, history, lanes);
+      if constexpr (kFourWide) {
+#ifdef HF_ROW_TEST_AVX2
+        for (int c = count; c < count + kRowTestPad; ++c)
+          lanes.lo[c] = lanes.entry[c] = 0;
+        for (int c = 0; c < count; c += 4) {
+          for (int l = 0; l < 4; ++l)
+            __builtin_prefetch(&motion[lanes.hi[c + kAhead + l]]);
+          gather_four<Law, Periodic>(pos, motion, pl, lx, ly, c, history, lanes);
+        }
+#endif
+      } else {
+        for (int c = 0; c < count; ++c) {
+          __builtin_prefetch(&motion[lanes.hi[c + kAhead]]);
+          gather_contact<Law, Periodic>(pos, motion, pl, lx, ly, c, history, lanes);
+        }
       }
     }
     evaluate_block<Law>(b, count, m_params, dt);
     for (int c = 0; c < count; ++c)
       for (int q = 0; q < H; ++q)
         history[std::size_t(b.entry[c]) * H + q] = b.history[q][c];
-    double* __restrict fx = s.fx.data();
-    double* __restrict fy = s.fy.data();
-    double* __restrict fz = s.fz.data();
-    double* __restrict tx = s.tx.data();
-    double* __restrict ty = s.ty.data();
-    double* __restrict tz = s.tz.data();
     // One flat loop over the contacts (rows are a few contacts long, so a loop
     // per row would mispredict its exit at every row). A row's contacts are
     // consecutive and its partners come later in the list, so adding each
     // contact straight onto grain i keeps i's sum in list order.
-    for (int c = 0; c < count; ++c) {
-      const std::uint32_t i = b.lo[c];
-      fx[i] += b.fx[c];
-      fy[i] += b.fy[c];
-      fz[i] += b.fz[c];
-      if constexpr (Law::has_tangential) {
-        const double lever = pos[i].r - 0.5 * b.delta[c]; // [m]
-        tx[i] -= lever * b.gx[c];
-        ty[i] -= lever * b.gy[c];
-        tz[i] -= lever * b.gz[c];
-      }
-      if constexpr (Law::has_rolling) {
-        tx[i] += b.rx[c];
-        ty[i] += b.ry[c];
-        tz[i] += b.rz[c];
-      }
-      if (b.slot[c] == kInGroup) {
-        const std::uint32_t j = b.hi[c];
-        fx[j] -= b.fx[c];
-        fy[j] -= b.fy[c];
-        fz[j] -= b.fz[c];
-        if constexpr (Law::has_tangential) {
-          const double lever = pos[j].r - 0.5 * b.delta[c]; // [m]
-          tx[j] -= lever * b.gx[c];
-          ty[j] -= lever * b.gy[c];
-          tz[j] -= lever * b.gz[c];
-        }
-        if constexpr (Law::has_rolling) {
-          tx[j] -= b.rx[c];
-          ty[j] -= b.ry[c];
-          tz[j] -= b.rz[c];
-        }
-        continue;
-      }
-      double* slot = buffer + std::size_t(b.slot[c]) * B;
-      slot[0] = b.fx[c];
-      slot[1] = b.fy[c];
-      slot[2] = b.fz[c];
-      if constexpr (Law::has_tangential) {
-        slot[3] = b.gx[c];
-        slot[4] = b.gy[c];
-        slot[5] = b.gz[c];
-        slot[kLever] = 0.5 * b.delta[c];
-      }
-      if constexpr (Law::has_rolling) {
-        slot[kRoll] = b.rx[c];
-        slot[kRoll + 1] = b.ry[c];
-        slot[kRoll + 2] = b.rz[c];
-      }
+    const ScatterTo<Law::produces_torque> to{m_load.data(), buffer, pos, kInGroup};
+    if constexpr (kFourWide) {
+#ifdef HF_ROW_TEST_AVX2
+      for (int c = 0; c < count; c += 4)
+        scatter_four<Law>(b, c, std::min(4, count - c), to);
+#endif
+    } else {
+      for (int c = 0; c < count; ++c)
+        scatter_contact<Law>(b, c, to);
     }
   }
 
@@ -232,7 +166,9 @@ private:
   static std::size_t group_rows(std::size_t n) {
     return std::max<std::size_t>(kMinGroupRows, (n + kGroups - 1) / kGroups);
   }
-  static std::size_t group_count(std::size_t n) { return (n + group_rows(n) - 1) / group_rows(n); }
+  static std::size_t group_count(std::size_t n) {
+    return (n + group_rows(n) - 1) / group_rows(n);
+  }
 
   // After the lists change: which pairs cross into a later group, their
   // buffer slots (numbered in list order), and each partner's slots in row order.
@@ -298,6 +234,7 @@ private:
           std::min(n, group_at_work(std::size_t(t), std::size_t(threads)) * rows);
     m_pos.resize(n);
     m_motion.resize(n);
+    m_load.resize(n);
     GrainPos* __restrict pos = m_pos.data();
     GrainMotion* __restrict motion = m_motion.data();
 #pragma omp parallel num_threads(threads) if (threads > 1)
@@ -325,8 +262,12 @@ private:
         const std::size_t begin = grp * rows, end = std::min(n, begin + rows);
         const std::uint32_t group_end = static_cast<std::uint32_t>(end);
         const RowTestIn in{pos, &pl, lx, ly, group_end, kInGroup};
-        for (std::size_t i = begin; i < end; ++i) // each grain's weight first [N]
-          store_load(s, i, s.mass[i] * g.x(), s.mass[i] * g.y(), s.mass[i] * g.z(), 0, 0, 0);
+        for (std::size_t i = begin; i < end; ++i) { // each grain's weight first [N]
+          m_load[i] = Load{};
+          m_load[i].fx = s.mass[i] * g.x();
+          m_load[i].fy = s.mass[i] * g.y();
+          m_load[i].fz = s.mass[i] * g.z();
+        }
         const double started = omp_get_wtime();
         std::uint32_t cross = m_group_cross_start[grp];
         int count = 0;
@@ -334,7 +275,7 @@ private:
           const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
           const int row_length = static_cast<int>(row_end - row_begin);
           if (count + row_length > block->capacity) {
-            flush(s, pl, lx, ly, *block, count, buffer, history, dt);
+            flush(pl, lx, ly, *block, count, buffer, history, dt);
             count = 0;
             if (row_length > block->capacity) { // a big grain among small ones
               block = std::make_unique<PairBlock<Law>>(row_length);
@@ -344,7 +285,7 @@ private:
           const std::uint32_t row = static_cast<std::uint32_t>(i);
           count = test_row<Periodic, B, H>(in, row, row_begin, row_end, cross, out, count);
         }
-        flush(s, pl, lx, ly, *block, count, buffer, history, dt);
+        flush(pl, lx, ly, *block, count, buffer, history, dt);
         // Smoothed, so that one slow step (another process) does not swing the split.
         m_group_time[grp] = 0.5 * m_group_time[grp] + 0.5 * (omp_get_wtime() - started);
       }
@@ -390,11 +331,12 @@ private:
       }
       // The pair pass left the weight plus the pairs within the grain's group.
       const double ri = s.radius[i];
-      double fx = s.fx[i], fy = s.fy[i], fz = s.fz[i], tx = 0, ty = 0, tz = 0;
+      const Load& load = m_load[i];
+      double fx = load.fx, fy = load.fy, fz = load.fz, tx = 0, ty = 0, tz = 0;
       if constexpr (Law::produces_torque) {
-        tx = s.tx[i];
-        ty = s.ty[i];
-        tz = s.tz[i];
+        tx = load.tx;
+        ty = load.ty;
+        tz = load.tz;
       }
       // Pairs from earlier groups, in row order (a pair apart has a zero slot).
       for (std::uint32_t q = m_cross_rev_start[i]; q < m_cross_rev_start[i + 1]; ++q) {
@@ -547,6 +489,7 @@ private:
   std::vector<std::uint8_t> m_touching; // per pair: touched at the last pass (or unknown)
   std::vector<GrainPos> m_pos;          // positions and radii, packed for the pass
   std::vector<GrainMotion> m_motion;    // velocities and inverse masses, the same
+  std::vector<Load> m_load;             // each grain's load as the pair pass adds it up
   std::vector<std::unique_ptr<PairBlock<Law>>> m_blocks; // one per thread
   std::vector<double> m_pair_history;
   std::vector<double> m_wall_history;

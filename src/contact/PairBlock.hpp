@@ -36,26 +36,30 @@ struct alignas(64) GrainMotion {
 // pass's touching flags: the row test (contact/RowTest.hpp) writes four at a time.
 inline constexpr int kRowTestPad = 4;
 // How many contacts ahead the gather prefetches a partner's motion; the
-// block's hi has as many lanes to spare.
+// block's hi has as many lanes to spare, and four more.
 inline constexpr int kAhead = 16;
 
 template <class Law> struct PairBlock {
   static constexpr int H = Law::history_size;
+  // Every lane array has kRowTestPad lanes to spare: the four-wide row test,
+  // gather and scatter (contact/RowTest.hpp, PairGather.hpp, PairScatter.hpp)
+  // read or write whole chunks of four.
   explicit PairBlock(int capacity_) : capacity(capacity_) {
+    const int lanes = capacity + kRowTestPad;
     for (auto* a : {&dx, &dy, &dz, &rsq, &sum_r, &vrx, &vry, &vrz, &inv_mass_sum, &fx, &fy, &fz})
-      a->resize(capacity);
+      a->resize(lanes);
     if constexpr (Law::has_tangential)
       for (auto* a : {&sx, &sy, &sz, &gx, &gy, &gz, &delta})
-        a->resize(capacity);
+        a->resize(lanes);
     if constexpr (Law::has_rolling)
       for (auto* a : {&wrx, &wry, &wrz, &r_lo, &r_hi, &inv_inertia_sum, &rx, &ry, &rz})
-        a->resize(capacity);
+        a->resize(lanes);
     for (auto& a : history)
-      a.resize(capacity);
-    entry.resize(capacity + kRowTestPad);
-    lo.resize(capacity + kRowTestPad);
-    hi.resize(capacity + kAhead);
-    slot.resize(capacity + kRowTestPad);
+      a.resize(lanes);
+    entry.resize(lanes);
+    lo.resize(lanes);
+    hi.resize(capacity + kAhead + kRowTestPad);
+    slot.resize(lanes);
   }
   int capacity;
   // Stage 1 inputs for the pair (i, j) of the half list, i = lo < j = hi.

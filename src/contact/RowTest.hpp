@@ -19,17 +19,13 @@
 // so the block's arrays have kRowTestPad lanes to spare (contact/PairBlock.hpp);
 // it reads and writes touching[] four bytes at a time, so that has as many.
 #include "contact/PairBlock.hpp"
+#include "contact/Simd4.hpp"
 #include "neighbor/NeighborList.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
-
-#if defined(__AVX2__) && defined(__BMI2__)
-#include <immintrin.h>
-#define HF_ROW_TEST_AVX2 1
-#endif
 
 namespace hf {
 
@@ -169,20 +165,19 @@ inline int test_row_avx2(const RowTestIn& in, std::uint32_t i, std::uint32_t k_b
     const std::uint32_t j0 = partner[k], j1 = partner[k1], j2 = partner[k2], j3 = partner[k3];
     const unsigned valid = (1u << std::min<std::uint32_t>(4, k_end - k)) - 1;
     // pos[j] = (x, y, z, r) for the four partners, transposed into x, y, z, r.
-    const __m256d p0 = _mm256_load_pd(&pos[j0].x), p1 = _mm256_load_pd(&pos[j1].x),
-                  p2 = _mm256_load_pd(&pos[j2].x), p3 = _mm256_load_pd(&pos[j3].x);
-    const __m256d t0 = _mm256_unpacklo_pd(p0, p1), t1 = _mm256_unpackhi_pd(p0, p1),
-                  t2 = _mm256_unpacklo_pd(p2, p3), t3 = _mm256_unpackhi_pd(p2, p3);
-    const __m256d xj = _mm256_permute2f128_pd(t0, t2, 0x20),
-                  zj = _mm256_permute2f128_pd(t0, t2, 0x31),
-                  yj = _mm256_permute2f128_pd(t1, t3, 0x20),
-                  rj = _mm256_permute2f128_pd(t1, t3, 0x31);
+    __m256d xj = _mm256_load_pd(&pos[j0].x), yj = _mm256_load_pd(&pos[j1].x),
+            zj = _mm256_load_pd(&pos[j2].x), rj = _mm256_load_pd(&pos[j3].x);
+    simd4::transpose(xj, yj, zj, rj);
     __m256d dx = _mm256_sub_pd(xi, xj), dy = _mm256_sub_pd(yi, yj);
     if constexpr (Periodic) {
-      const std::int8_t* sx = pl.shift_x.data();
-      const std::int8_t* sy = pl.shift_y.data();
-      const __m256d shx = _mm256_setr_pd(sx[k], sx[k1], sx[k2], sx[k3]);
-      const __m256d shy = _mm256_setr_pd(sy[k], sy[k1], sy[k2], sy[k3]);
+      // The four pairs' image shifts, read four bytes at once (the lists keep
+      // kShiftPad bytes to spare); lanes past the row are not used.
+      const auto shifts = [k](const std::vector<std::int8_t>& v) {
+        std::int32_t four;
+        std::memcpy(&four, v.data() + k, 4);
+        return _mm256_cvtepi32_pd(_mm_cvtepi8_epi32(_mm_cvtsi32_si128(four)));
+      };
+      const __m256d shx = shifts(pl.shift_x), shy = shifts(pl.shift_y);
       dx = _mm256_add_pd(dx, _mm256_mul_pd(shx, _mm256_set1_pd(lx)));
       dy = _mm256_add_pd(dy, _mm256_mul_pd(shy, _mm256_set1_pd(ly)));
     }

@@ -113,8 +113,8 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
     out.row_start[i + 1] = out.row_start[i] + row_count[i];
   const std::size_t pairs = out.row_start[n];
   out.partner.resize(pairs);
-  out.shift_x.resize(box.any() ? pairs : 0);
-  out.shift_y.resize(box.any() ? pairs : 0);
+  out.shift_x.resize(box.any() ? pairs + kShiftPad : 0);
+  out.shift_y.resize(box.any() ? pairs + kShiftPad : 0);
   // Each thread handled a contiguous block of rows: copy it to its place.
   for (int t = 0; t < nthreads; ++t) {
     if (rows[t].partner.empty()) continue;

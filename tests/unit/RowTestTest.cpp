@@ -116,6 +116,8 @@ template <bool Periodic> void compare_on_random_rows() {
     a.pl.row_start.push_back(static_cast<std::uint32_t>(a.pl.partner.size()));
   }
   const std::size_t pairs = a.pl.pairs();
+  a.pl.shift_x.resize(pairs + kShiftPad); // as build_pair_list pads them
+  a.pl.shift_y.resize(pairs + kShiftPad);
   for (std::size_t k = 0; k < pairs + kRowTestPad; ++k)
     a.touching.push_back(static_cast<std::uint8_t>(rng() % 2));
   a.history.resize(pairs * H);
