@@ -470,11 +470,12 @@ private:
   }
 
   static constexpr int kBlockContacts = 256;
-  // 8 groups, not 16 as until 2026-12-16: fewer pairs cross into a later
-  // group, so fewer go through a buffer slot and the reduction. Measured 10-20 %
-  // faster on the peers' bed and incline (2 threads), though 8 groups balance
-  // less well over 2 threads than 16.
-  static constexpr std::size_t kGroups = 8, kMinGroupRows = 512;
+  // 4 groups (16 until 2026-12-16, then 8): the fewer the groups, the fewer
+  // pairs cross into a later group, through a buffer slot and the reduction.
+  // 16 -> 8 measured 10-20 % faster on the peers' bed and incline (2 threads);
+  // 8 -> 4 the same speed within the noise, and 19 bytes per grain less on the
+  // bed (the slots). 4 groups split evenly over 1, 2 or 4 threads, not over 3.
+  static constexpr std::size_t kGroups = 4, kMinGroupRows = 512;
   static constexpr std::uint32_t kInGroup = std::numeric_limits<std::uint32_t>::max();
   Params m_params;
   bool m_indexed = false;                         // the cross-group index fits the lists
