@@ -469,7 +469,12 @@ private:
     return fresh;
   }
 
-  static constexpr int kBlockContacts = 256;
+  // Contacts per block: the larger, the fewer switches between the row test
+  // and the flush. Paired A/B over 5-6 rounds on the peers' bed (2 threads),
+  // against 256: 64 x0.82, 128 x0.90, 512 x1.04, 1024 x1.04-1.07, 2048 x1.00,
+  // 4096 x0.97; on the incline 1024 x0.99-1.01. Block size changes no result
+  // (every contact is added in list order whatever the block).
+  static constexpr int kBlockContacts = 1024;
   // 4 groups (16 until 2026-12-16, then 8): the fewer the groups, the fewer
   // pairs cross into a later group, through a buffer slot and the reduction.
   // 16 -> 8 measured 10-20 % faster on the peers' bed and incline (2 threads);
