@@ -16,6 +16,7 @@
 //
 // Usage: bench_peer_scenes --data DIR [--scene bed|incline|both|none] [--steps N]
 //                          [--warmup N] [--threads 1,2] [--profile] [--scaling]
+//                          [--label NAME]
 // --scaling times the bed cut to about 1e3 and 1e4 grains and tiled along x to
 // about 1e5 and 1e6 (2 threads), printing one "SCALING" line per size.
 #include "contact/Registry.hpp"
@@ -185,7 +186,10 @@ int main(int argc, char** argv) {
   std::int64_t steps = 20000, warmup = 1000;
   std::vector<int> thread_counts{1, 2};
   bool profile = false, scaling = false;
+  std::string label = "heapflow";
   app.add_option("--data", data_dir, "Folder with bed.data and incline_flow.data")->required();
+  app.add_option("--label", label,
+                 "The code's name in the RESULT lines (bench/peers tells builds apart)");
   app.add_option("--scene", which, "bed, incline, both or none")
       ->check(CLI::IsMember({"bed", "incline", "both", "none"}));
   app.add_option("--steps", steps, "Timed steps")->check(CLI::PositiveNumber);
@@ -211,9 +215,9 @@ int main(int argc, char** argv) {
         sim->step(steps);
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        fmt::print("RESULT heapflow {} {} {} {} {:.3f} {:.4e} rebuilds={} ke={:.6e} vx={:.5f} "
+        fmt::print("RESULT {} {} {} {} {} {:.3f} {:.4e} rebuilds={} ke={:.6e} vx={:.5f} "
                    "bytes_per_grain={:.0f}\n",
-                   scene, threads, n, steps, wall, static_cast<double>(n) * steps / wall,
+                   label, scene, threads, n, steps, wall, static_cast<double>(n) * steps / wall,
                    sim->rebuild_count() - rebuilds_before, kinetic_energy(sim->particles()),
                    mean_vx_free(sim->particles()),
                    static_cast<double>(sim->memory_bytes()) / static_cast<double>(n));
