@@ -89,7 +89,7 @@ private:
   using Load = GrainLoad<Law::produces_torque>;
   // The four-wide gather and scatter (contact/PairGather.hpp, PairScatter.hpp)
   // serve the laws with a tangential role and no rolling one.
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
   static constexpr bool kFourWide = Law::has_tangential && !Law::has_rolling;
 #else
   static constexpr bool kFourWide = false;
@@ -126,7 +126,7 @@ private:
       for (int c = count; c < count + kAhead + kRowTestPad; ++c)
         lanes.hi[c] = 0;
       if constexpr (kFourWide) {
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
         for (int c = count; c < count + kRowTestPad; ++c)
           lanes.lo[c] = lanes.entry[c] = 0;
         for (int c = 0; c < count; c += 4) {
@@ -152,7 +152,7 @@ private:
     // contact straight onto grain i keeps i's sum in list order.
     const ScatterTo<Law::produces_torque> to{m_load.data(), buffer, pos, kInGroup};
     if constexpr (kFourWide) {
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
       for (int c = 0; c < count; c += 4)
         scatter_four<Law>(b, c, std::min(4, count - c), to);
 #endif

@@ -4,12 +4,12 @@
 //
 // The pair pass works in three stages per block of contacts: it gathers every
 // touching pair's differences (positions, velocities, surface velocities) and
-// history into the block (scalar loads); evaluate_block runs the law over the
-// block with contiguous loads and stores only, which the compiler vectorises;
-// then each contact's loads go to both grains, or to its buffer slot
-// (contact/ContactForcePass.hpp). The law's operations are the same IEEE operations in every
-// lane and in the scalar tail, and FP contraction is off (CMakeLists.txt), so the result does not
-// depend on the vector width.
+// history into the block (contact/PairGather.hpp); evaluate_block runs the law
+// over the block with contiguous loads and stores only, which the compiler
+// vectorises; then each contact's loads go to both grains, or to its buffer
+// slot (contact/PairScatter.hpp). The law's operations are the same IEEE
+// operations in every lane and in the scalar tail, and FP contraction is off
+// (CMakeLists.txt), so the result does not depend on the vector width.
 #include "contact/ContactGeom.hpp"
 
 #include <cmath>

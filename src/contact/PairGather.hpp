@@ -60,7 +60,7 @@ inline void gather_contact(const GrainPos* __restrict pos, const GrainMotion* __
       b.history[q][c] = history[std::size_t(k) * H + q];
 }
 
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
 namespace pair_gather {
 
 // One contact's three records in the layout of GrainPos and GrainMotion:

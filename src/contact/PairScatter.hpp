@@ -99,7 +99,7 @@ inline void scatter_contact(const PairBlock<Law>& b, int c,
   }
 }
 
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
 // Contacts c .. c + n - 1 (n <= 4), for a law with a tangential role and no
 // rolling one; the block's output lanes are read up to c + 3.
 template <class Law>

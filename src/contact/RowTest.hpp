@@ -105,7 +105,7 @@ inline int test_row_scalar(const RowTestIn& in, std::uint32_t i, std::uint32_t k
   return count;
 }
 
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
 namespace row_test {
 
 // For each 4-bit mask, the pshufb control that packs the 32-bit lanes set in
@@ -232,7 +232,7 @@ inline int test_row_avx2(const RowTestIn& in, std::uint32_t i, std::uint32_t k_b
 template <bool Periodic, int B, int H>
 inline int test_row(const RowTestIn& in, std::uint32_t i, std::uint32_t k_begin,
                     std::uint32_t k_end, std::uint32_t& cross, const RowTestOut& out, int count) {
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
   return test_row_avx2<Periodic, B, H>(in, i, k_begin, k_end, cross, out, count);
 #else
   return test_row_scalar<Periodic, B, H>(in, i, k_begin, k_end, cross, out, count);

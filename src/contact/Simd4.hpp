@@ -4,7 +4,7 @@
 // into lanes and back (contact/RowTest.hpp, PairGather.hpp, PairScatter.hpp).
 #if defined(__AVX2__) && defined(__BMI2__)
 #include <immintrin.h>
-#define HF_ROW_TEST_AVX2 1
+#define HF_SIMD4 1
 
 namespace hf::simd4 {
 

@@ -113,7 +113,7 @@ TEST(PairScatter, OneAtATimeLoadsAHandWorkedContact) {
       [](const PairBlock<Law>& b, const ScatterTo<true>& to) { scatter_contact<Law>(b, 0, to); });
 }
 
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
 TEST(PairGather, FourAtATimeGathersAHandWorkedPair) {
   HandPair p;
   PairBlock<Law> b(8);

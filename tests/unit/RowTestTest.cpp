@@ -85,7 +85,7 @@ TEST(RowTest, OneAtATimeFindsTheContactsOfAHandWorkedRow) {
   check_hand_row(&test_row_scalar<false, B, H>);
 }
 
-#ifdef HF_ROW_TEST_AVX2
+#ifdef HF_SIMD4
 TEST(RowTest, FourAtATimeFindsTheContactsOfAHandWorkedRow) {
   check_hand_row(&test_row_avx2<false, B, H>);
 }
