@@ -194,7 +194,10 @@ template <bool Periodic> void compare_on_a_random_block() {
       (*lane)[std::size_t(c)] = u(rng);
   for (int c = 0; c < count; ++c)
     a.delta[std::size_t(c)] = 1e-4 * (1 + u(rng));
-  b.fx = a.fx, b.fy = a.fy, b.fz = a.fz, b.gx = a.gx, b.gy = a.gy, b.gz = a.gz, b.delta = a.delta;
+  for (auto lane :
+       {&PairBlock<Law>::fx, &PairBlock<Law>::fy, &PairBlock<Law>::fz, &PairBlock<Law>::gx,
+        &PairBlock<Law>::gy, &PairBlock<Law>::gz, &PairBlock<Law>::delta})
+    b.*lane = a.*lane;
   std::vector<GrainLoad<true>> load_a(n), load_b(n);
   for (std::uint32_t i = 0; i < n; ++i)
     load_a[i] = {u(rng), u(rng), u(rng), u(rng), u(rng), u(rng)};
