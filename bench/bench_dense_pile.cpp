@@ -13,6 +13,8 @@
 #include "scene/Build.hpp"
 #include "scene/SceneSpec.hpp"
 
+#include "PairStats.hpp"
+
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <omp.h>
@@ -22,28 +24,6 @@
 #include <fstream>
 
 using namespace hf;
-
-namespace {
-
-// Pairs of the list whose spheres overlap now.
-std::size_t touching_pairs(const Simulation& sim) {
-  const ParticleStore& s = sim.particles();
-  const PairList& pl = sim.pairs();
-  const double lx = sim.box().length_x(), ly = sim.box().length_y();
-  std::size_t count = 0;
-  for (std::size_t i = 0; i + 1 < pl.row_start.size(); ++i)
-    for (std::uint32_t k = pl.row_start[i]; k < pl.row_start[i + 1]; ++k) {
-      const std::uint32_t j = pl.partner[k];
-      const double dx = s.x[i] - s.x[j] + pl.shift_x[k] * lx;
-      const double dy = s.y[i] - s.y[j] + pl.shift_y[k] * ly;
-      const double dz = s.z[i] - s.z[j];
-      const double sum_r = s.radius[i] + s.radius[j];
-      count += dx * dx + dy * dy + dz * dz < sum_r * sum_r;
-    }
-  return count;
-}
-
-} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"The step on the dense pile of the HardCase.DensePileAtRest tests"};
@@ -79,7 +59,7 @@ int main(int argc, char** argv) {
   const double n = static_cast<double>(sim.particles().size());
   fmt::print("{} grains, skin {:.3g} m: {:.2f} pairs and {:.2f} contacts per grain (half list)\n",
              sim.particles().size(), sim.skin(), static_cast<double>(sim.pairs().pairs()) / n,
-             static_cast<double>(touching_pairs(sim)) / n);
+             static_cast<double>(bench::touching_pairs(sim)) / n);
 
   sim.step(1000); // warm-up
   const auto t0 = std::chrono::steady_clock::now();

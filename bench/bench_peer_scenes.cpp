@@ -19,6 +19,7 @@
 //                          [--label NAME]
 // --scaling times the bed cut to about 1e3 and 1e4 grains and tiled along x to
 // about 1e5 and 1e6 (2 threads), printing one "SCALING" line per size.
+#include "PairStats.hpp"
 #include "contact/Registry.hpp"
 #include "sim/Simulation.hpp"
 
@@ -234,6 +235,11 @@ int main(int argc, char** argv) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         fmt::print("{} profile (2 threads):\n", scene);
         print_profile(sim->profile(), sim->particles().size(), wall);
+        const double n = static_cast<double>(sim->particles().size());
+        fmt::print("PAIRS {} pairs and {} contacts per grain (half list, skin {:.3g} m)\n",
+                   fmt::format("{:.2f}", static_cast<double>(sim->pairs().pairs()) / n),
+                   fmt::format("{:.2f}", static_cast<double>(bench::touching_pairs(*sim)) / n),
+                   sim->skin());
         std::fflush(stdout);
       }
     }
