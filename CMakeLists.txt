@@ -35,12 +35,14 @@ add_compile_options(-ffp-contract=off)
 # -fno-trapping-math lets the vectoriser turn the laws' selects into blends
 # (no FP exception is ever trapped here; every value is still IEEE-rounded).
 add_compile_options(-fno-math-errno -fno-trapping-math)
-# The instruction set to compile for. x86-64-v3 (the default) has AVX2, so the
-# contact law runs 4 doubles wide; results are the same bit for bit at any
-# width, since every lane does the same IEEE operations and contraction is off.
-# Set to "" for the compiler's portable default (SSE2). ("native" on AVX-512
-# machines trips GCC 12's -Wmaybe-uninitialized inside avx512fintrin.h.)
-set(HEAPFLOW_ARCH "x86-64-v3" CACHE STRING "Value of -march, or empty for the compiler's default")
+# The instruction set to compile for: by default the build machine's own
+# ("native"), as heapflow is built where it runs (scripts/setup). On the peers'
+# scenes this measured 6-9 % faster on the bed and 14 % on the incline than
+# x86-64-v3 (AVX2) on an AVX-512 machine (docs/performance.md times both).
+# Results are the same bit for bit at any width, since every lane does the
+# same IEEE operations and contraction is off. Set "x86-64-v3" for binaries
+# that run on any AVX2 machine, or "" for the compiler's portable default (SSE2).
+set(HEAPFLOW_ARCH "native" CACHE STRING "Value of -march, or empty for the compiler's default")
 if(HEAPFLOW_ARCH)
   add_compile_options(-march=${HEAPFLOW_ARCH})
 endif()

@@ -41,6 +41,14 @@ heapflow_module(analysis
           analysis/WaveSpeeds.cpp
   DEPS hf_core
   PUBLIC_LIBS ${FFTW3_LIBRARY})
+# GCC 12 warns "'__Y' may be used uninitialized" inside its own avx512fintrin.h
+# (_mm512_undefined_pd, GCC bug 105593, fixed in GCC 13) wherever Eigen's
+# AVX-512 kernels are inlined: the fit's dense solver, with -march=native on an
+# AVX-512 machine. Only that warning, only in this file, only for GCC < 13.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_source_files_properties(analysis/GrowthFit.cpp PROPERTIES COMPILE_OPTIONS
+                                                                -Wno-maybe-uninitialized)
+endif()
 
 heapflow_module(io
   SOURCES io/H5Handle.cpp io/RunWriter.cpp io/Checkpoint.cpp io/RunReader.cpp io/FrameView.cpp
