@@ -66,7 +66,8 @@ public:
   std::size_t buffer_bytes() const override {
     return m_buffer.capacity() * sizeof(double) + m_touching.capacity() +
            m_load.capacity() * sizeof(Load) + m_pos.capacity() * sizeof(GrainPos) +
-           m_motion.capacity() * sizeof(GrainMotion) +
+           m_motion.capacity() * sizeof(GrainMotion) + m_pair_rows.first.capacity() +
+           (m_pair_rows.row.capacity() + m_group_row_before.capacity()) * 4 +
            (m_cross_rev.capacity() + m_cross_rev_start.capacity() +
             m_group_cross_start.capacity()) *
                sizeof(std::uint32_t);
@@ -209,6 +210,12 @@ private:
     m_buffer.assign(need, 0.0);
     // Every pair may have touched: the first pass forgets the history of those apart.
     m_touching.assign(pl.pairs() + kRowTestPad, 1);
+#ifdef HF_SIMD4
+    std::vector<std::size_t> group_first(groups);
+    for (std::size_t g = 0; g < groups; ++g)
+      group_first[g] = g * rows;
+    m_pair_rows.index(pl, group_first, m_group_row_before);
+#endif
     m_indexed = true;
   }
 
@@ -271,6 +278,19 @@ private:
         const double started = omp_get_wtime();
         std::uint32_t cross = m_group_cross_start[grp];
         int count = 0;
+#ifdef HF_SIMD4
+        // Four pairs at a time across the rows, flushing the block when full.
+        std::uint32_t k = pl.row_start[begin];
+        const std::uint32_t k_end = pl.row_start[end];
+        std::int32_t r = m_group_row_before[grp];
+        for (;;) {
+          count = test_pairs_avx2<Periodic, B, H>(in, m_pair_rows, k, k_end, r, cross, out, count,
+                                                  block->capacity);
+          if (k >= k_end) break;
+          flush(pl, lx, ly, *block, count, buffer, history, dt);
+          count = 0;
+        }
+#else
         for (std::size_t i = begin; i < end; ++i) {
           const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
           const int row_length = static_cast<int>(row_end - row_begin);
@@ -283,8 +303,9 @@ private:
             }
           }
           const std::uint32_t row = static_cast<std::uint32_t>(i);
-          count = test_row<Periodic, B, H>(in, row, row_begin, row_end, cross, out, count);
+          count = test_row_scalar<Periodic, B, H>(in, row, row_begin, row_end, cross, out, count);
         }
+#endif
         flush(pl, lx, ly, *block, count, buffer, history, dt);
         // Smoothed, so that one slow step (another process) does not swing the split.
         m_group_time[grp] = 0.5 * m_group_time[grp] + 0.5 * (omp_get_wtime() - started);
@@ -492,10 +513,12 @@ private:
   std::vector<double> m_group_work; // m_group_time summed over the groups before g [s]
   RowSplit m_rows;                  // thread t's rows, a run of whole groups
   std::vector<std::uint32_t> m_cross_rev_start, m_cross_rev; // each partner's slots, row order
-  std::vector<std::uint8_t> m_touching; // per pair: touched at the last pass (or unknown)
-  std::vector<GrainPos> m_pos;          // positions and radii, packed for the pass
-  std::vector<GrainMotion> m_motion;    // velocities and inverse masses, the same
-  std::vector<Load> m_load;             // each grain's load as the pair pass adds it up
+  std::vector<std::uint8_t> m_touching;         // per pair: touched at the last pass (or unknown)
+  PairRows m_pair_rows;                         // each pair's row, for the four-wide test
+  std::vector<std::int32_t> m_group_row_before; // where that test starts each group
+  std::vector<GrainPos> m_pos;                  // positions and radii, packed for the pass
+  std::vector<GrainMotion> m_motion;            // velocities and inverse masses, the same
+  std::vector<Load> m_load;                     // each grain's load as the pair pass adds it up
   std::vector<std::unique_ptr<PairBlock<Law>>> m_blocks; // one per thread
   std::vector<double> m_pair_history;
   std::vector<double> m_wall_history;

@@ -1,6 +1,7 @@
-// The pair pass's candidate test of a row (contact/RowTest.hpp): a row worked
-// out by hand, then the four-at-a-time AVX2 version against the one at a time
-// on many random rows (both must fill the block alike, pair for pair).
+// The pair pass's candidate test (contact/RowTest.hpp): a row worked out by
+// hand, then the four-at-a-time AVX2 version, which runs across rows and stops
+// when the block is full, against the one row, one pair at a time on many
+// random rows (both must fill the block alike, pair for pair).
 #include "contact/RowTest.hpp"
 
 #include <gtest/gtest.h>
@@ -30,8 +31,8 @@ struct Rows {
   }
 };
 
-using RowFn = int (*)(const RowTestIn&, std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t&,
-                      const RowTestOut&, int);
+// Tests row 0's pairs [0, 4) of the hand-worked list; returns the count.
+using RowFn = int (*)(const RowTestIn&, Rows&, std::uint32_t& cross);
 
 // Grain 0 at the origin (R = 0.5 mm) with four partners on the x axis: grain 1
 // touches (1.0 mm apart, R = 0.55 mm), grain 2 does not (1.2 mm, R = 0.5 mm),
@@ -59,7 +60,7 @@ void check_hand_row(RowFn fn) {
   Rows r = hand_row();
   std::uint32_t cross = 0;
   const RowTestIn in{r.pos.data(), &r.pl, 0, 0, 3, kInGroup};
-  const int count = fn(in, 0, 0, 4, cross, r.out(), 0);
+  const int count = fn(in, r, cross);
   ASSERT_EQ(count, 2);
   EXPECT_EQ(r.entry[0], 0u);
   EXPECT_EQ(r.entry[1], 2u);
@@ -82,12 +83,25 @@ void check_hand_row(RowFn fn) {
 }
 
 TEST(RowTest, OneAtATimeFindsTheContactsOfAHandWorkedRow) {
-  check_hand_row(&test_row_scalar<false, B, H>);
+  check_hand_row([](const RowTestIn& in, Rows& r, std::uint32_t& cross) {
+    return test_row_scalar<false, B, H>(in, 0, 0, 4, cross, r.out(), 0);
+  });
 }
 
 #ifdef HF_SIMD4
 TEST(RowTest, FourAtATimeFindsTheContactsOfAHandWorkedRow) {
-  check_hand_row(&test_row_avx2<false, B, H>);
+  check_hand_row([](const RowTestIn& in, Rows& r, std::uint32_t& cross) {
+    PairRows rows;
+    std::vector<std::int32_t> before;
+    rows.index(r.pl, {0}, before);
+    EXPECT_EQ(before[0], -1);
+    std::uint32_t k = 0;
+    std::int32_t at = before[0];
+    const int count = test_pairs_avx2<false, B, H>(in, rows, k, 4, at, cross, r.out(), 0, 4);
+    EXPECT_EQ(k, 4u) << "one chunk";
+    EXPECT_EQ(at, 0) << "on the first row with pairs";
+    return count;
+  });
 }
 
 // Random grains, random rows of 0 to 11 partners, some across periodic
@@ -131,14 +145,39 @@ template <bool Periodic> void compare_on_random_rows() {
   std::uint32_t cross_a = 0, cross_b = 0;
   const std::vector<std::uint8_t> before = a.touching;
   int count_a = 0, count_b = 0, contacts = 0, broken = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t k0 = a.pl.row_start[i], k1 = a.pl.row_start[i + 1];
-    const RowTestIn in_a{a.pos.data(), &a.pl, lx, ly, group_end, kInGroup};
-    const RowTestIn in_b{b.pos.data(), &b.pl, lx, ly, group_end, kInGroup};
-    count_a = test_row_scalar<Periodic, B, H>(in_a, i, k0, k1, cross_a, a.out(), count_a);
-    count_b = test_row_avx2<Periodic, B, H>(in_b, i, k0, k1, cross_b, b.out(), count_b);
-    ASSERT_EQ(count_a, count_b) << "row " << i;
+  const RowTestIn in_a{a.pos.data(), &a.pl, lx, ly, group_end, kInGroup};
+  for (std::uint32_t i = 0; i < n; ++i)
+    count_a = test_row_scalar<Periodic, B, H>(in_a, i, a.pl.row_start[i], a.pl.row_start[i + 1],
+                                              cross_a, a.out(), count_a);
+  // The four-wide test in runs: from row 37 (the test's start in a group
+  // other than the first), into a block of 8 lanes emptied into b's arrays
+  // whenever it is full, as the pass flushes it.
+  const RowTestIn in_b{b.pos.data(), &b.pl, lx, ly, group_end, kInGroup};
+  for (std::uint32_t i = 0; i < 37; ++i)
+    count_b = test_row_scalar<Periodic, B, H>(in_b, i, b.pl.row_start[i], b.pl.row_start[i + 1],
+                                              cross_b, b.out(), count_b);
+  PairRows rows;
+  std::vector<std::int32_t> group_before;
+  rows.index(b.pl, {0, 37}, group_before);
+  std::vector<std::uint32_t> entry(8 + kRowTestPad), lo(entry), slot(entry);
+  const RowTestOut block{entry.data(),      lo.data(),        slot.data(),
+                         b.touching.data(), b.history.data(), b.buffer.data()};
+  std::uint32_t k = b.pl.row_start[37];
+  std::int32_t r = group_before[1];
+  int flushes = 0;
+  for (;;) {
+    const int count = test_pairs_avx2<Periodic, B, H>(in_b, rows, k, std::uint32_t(pairs), r,
+                                                      cross_b, block, 0, 8);
+    for (int c = 0; c < count; ++c, ++count_b) {
+      b.entry[count_b] = entry[c];
+      b.lo[count_b] = lo[c];
+      b.slot[count_b] = slot[c];
+    }
+    if (k >= pairs) break;
+    ++flushes;
   }
+  ASSERT_GT(flushes, 10);
+  ASSERT_EQ(count_a, count_b);
   for (std::size_t k = 0; k < pairs; ++k) {
     contacts += a.touching[k];
     broken += before[k] && !a.touching[k];
