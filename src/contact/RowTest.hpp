@@ -15,10 +15,11 @@
 // (dx = x_i - x_j [+ shift L], rsq = (dx dx + dy dy) + dz dz, touching if
 // rsq < (R_i + R_j)^2; FP contraction is off), so they find the same contacts
 // and fill the block alike (tests/unit/RowTestTest.cpp): results do not
-// depend on which runs. The AVX2 one writes four lanes of entry, lo and slot per chunk of four
-// pairs and advances count by those that touch (a compress through a shuffle table), so the block's
-// arrays have kRowTestPad lanes to spare (contact/PairBlock.hpp); it reads and writes touching[]
-// four bytes at a time, so that has as many.
+// depend on which runs. The AVX2 one writes four lanes of entry, lo and slot
+// per chunk of four pairs and advances count by those that touch (a compress
+// through a shuffle table), so the block's arrays have kRowTestPad lanes to
+// spare (contact/PairBlock.hpp); it reads and writes touching[] four bytes at
+// a time, so that has as many.
 #include "contact/PairBlock.hpp"
 #include "contact/Simd4.hpp"
 #include "neighbor/NeighborList.hpp"
