@@ -21,7 +21,8 @@ endfunction()
 
 heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp unit/SceneReaderTest.cpp
               unit/HeapObserverTest.cpp unit/EffectSelectionTest.cpp
-              unit/TimeStepTest.cpp unit/RowTestTest.cpp unit/PairGatherTest.cpp)
+              unit/TimeStepTest.cpp unit/RowTestTest.cpp unit/PairGatherTest.cpp
+              unit/VelocityVerletTest.cpp)
 heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp
               physics/ConservationTest.cpp physics/HistoryTest.cpp physics/SettleBoxTest.cpp
               physics/RollingResistanceTest.cpp physics/HopperTest.cpp
