@@ -5,8 +5,7 @@ each code's median over its runs, with the ratio to the best peer on the same
 scene and parallel width, and the median of the rounds' own ratios (bench/peers
 interleaves the codes, so round r of every code ran in the same minutes: that
 ratio is paired, and less moved by the machine's drifts); plus heapflow's step
-profile and scaling. Prints
-the table and writes it to docs/performance.md."""
+profile and scaling. Prints the table and writes it to docs/performance.md."""
 import argparse
 import csv
 import datetime

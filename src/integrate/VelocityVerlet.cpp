@@ -35,6 +35,21 @@ template <bool Rotation> inline void half_kick(const KickArrays& a, std::size_t 
   }
 }
 
+// Grain q's first half (a kick, then the drift); returns its squared
+// displacement from the reference position [m^2].
+template <bool Rotation>
+inline double kick_drift(const KickArrays& a, double* __restrict x, double* __restrict y,
+                         double* __restrict z, const double* __restrict rx,
+                         const double* __restrict ry, const double* __restrict rz, std::size_t q,
+                         double dt) {
+  half_kick<Rotation>(a, q, 0.5 * dt);
+  x[q] += dt * a.vx[q];
+  y[q] += dt * a.vy[q];
+  z[q] += dt * a.vz[q];
+  const double dx = x[q] - rx[q], dy = y[q] - ry[q], dz = z[q] - rz[q];
+  return dx * dx + dy * dy + dz * dz;
+}
+
 // One thread's rows [begin, end) of the first half; returns the largest
 // squared displacement. The maximum is kept per lane of 8 and taken over the
 // lanes at the end: a maximum does not depend on the order it is taken in, and
@@ -47,31 +62,18 @@ double first_half_rows(ParticleStore& s, double dt, const std::vector<double>& r
   double* __restrict x = s.x.data(), * __restrict y = s.y.data(), * __restrict z = s.z.data();
   const double* __restrict rx = ref_x.data(), * __restrict ry = ref_y.data(),
                            * __restrict rz = ref_z.data();
-  const double half = 0.5 * dt;
   constexpr std::size_t L = 8;
   double lane[L] = {};
   std::size_t i = begin;
   for (; i + L <= end; i += L)
 #pragma GCC ivdep
     for (std::size_t l = 0; l < L; ++l) {
-      const std::size_t q = i + l;
-      half_kick<Rotation>(a, q, half);
-      x[q] += dt * a.vx[q];
-      y[q] += dt * a.vy[q];
-      z[q] += dt * a.vz[q];
-      const double dx = x[q] - rx[q], dy = y[q] - ry[q], dz = z[q] - rz[q];
-      const double d2 = dx * dx + dy * dy + dz * dz;
+      const double d2 = kick_drift<Rotation>(a, x, y, z, rx, ry, rz, i + l, dt);
       lane[l] = d2 > lane[l] ? d2 : lane[l];
     }
   double worst = 0;
-  for (; i < end; ++i) {
-    half_kick<Rotation>(a, i, half);
-    x[i] += dt * a.vx[i];
-    y[i] += dt * a.vy[i];
-    z[i] += dt * a.vz[i];
-    const double dx = x[i] - rx[i], dy = y[i] - ry[i], dz = z[i] - rz[i];
-    worst = std::max(worst, dx * dx + dy * dy + dz * dz);
-  }
+  for (; i < end; ++i)
+    worst = std::max(worst, kick_drift<Rotation>(a, x, y, z, rx, ry, rz, i, dt));
   for (double w : lane)
     worst = std::max(worst, w);
   return worst;
