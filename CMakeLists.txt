@@ -37,8 +37,9 @@ add_compile_options(-ffp-contract=off)
 add_compile_options(-fno-math-errno -fno-trapping-math)
 # The instruction set to compile for: by default the build machine's own
 # ("native"), as heapflow is built where it runs (scripts/setup). On the peers'
-# scenes this measured 6-9 % faster on the bed and 14 % on the incline than
-# x86-64-v3 (AVX2) on an AVX-512 machine (docs/performance.md times both).
+# scenes on an AVX-512 machine it was faster than x86-64-v3 (AVX2): x1.13 on
+# the bed and x1.21 on the incline in paired runs (docs/performance-levers.md);
+# docs/performance.md times both builds.
 # Results are the same bit for bit at any width, since every lane does the
 # same IEEE operations and contraction is off. Set "x86-64-v3" for binaries
 # that run on any AVX2 machine, or "" for the compiler's portable default (SSE2).
