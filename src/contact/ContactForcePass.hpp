@@ -16,6 +16,7 @@
 #include "contact/PairGather.hpp"
 #include "contact/PairScatter.hpp"
 #include "contact/RowTest.hpp"
+#include "contact/RowTestAvx512.hpp"
 #include "core/BinaryIO.hpp"
 
 #include <cmath>
@@ -279,13 +280,19 @@ private:
         std::uint32_t cross = m_group_cross_start[grp];
         int count = 0;
 #ifdef HF_SIMD4
-        // Four pairs at a time across the rows, flushing the block when full.
+        // Four (AVX2) or eight (AVX-512) pairs at a time across the rows,
+        // flushing the block when full.
         std::uint32_t k = pl.row_start[begin];
         const std::uint32_t k_end = pl.row_start[end];
         std::int32_t r = m_group_row_before[grp];
         for (;;) {
+#ifdef HF_SIMD8
+          count = test_pairs_avx512<Periodic, B, H>(in, m_pair_rows, k, k_end, r, cross, out, count,
+                                                    block->capacity);
+#else
           count = test_pairs_avx2<Periodic, B, H>(in, m_pair_rows, k, k_end, r, cross, out, count,
                                                   block->capacity);
+#endif
           if (k >= k_end) break;
           flush(pl, lx, ly, *block, count, buffer, history, dt);
           count = 0;

@@ -33,8 +33,9 @@ struct alignas(64) GrainMotion {
 };
 
 // Lanes to spare at the end of a block's entry, lo and slot, and of the pair
-// pass's touching flags: the row test (contact/RowTest.hpp) writes four at a time.
-inline constexpr int kRowTestPad = 4;
+// pass's touching flags: the row test (contact/RowTest.hpp, RowTestAvx512.hpp)
+// reads and writes the flags four or eight at a time.
+inline constexpr int kRowTestPad = 8;
 // How many contacts ahead the gather prefetches a partner's motion; the
 // block's hi has as many lanes to spare, and four more.
 inline constexpr int kAhead = 16;

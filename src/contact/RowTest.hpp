@@ -11,7 +11,8 @@
 //
 // Two versions: one row, one pair at a time, and four pairs at a time with
 // AVX2 (x86-64-v3) over a run of pairs that spans rows (each lane finds its
-// row through PairRows). Both do the same IEEE operations in the same order
+// row through PairRows); contact/RowTestAvx512.hpp has a third, eight at a
+// time, for AVX-512 builds. All do the same IEEE operations in the same order
 // (dx = x_i - x_j [+ shift L], rsq = (dx dx + dy dy) + dz dz, touching if
 // rsq < (R_i + R_j)^2; FP contraction is off), so they find the same contacts
 // and fill the block alike (tests/unit/RowTestTest.cpp): results do not

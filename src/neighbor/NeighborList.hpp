@@ -20,12 +20,12 @@ struct PairList {
   std::vector<std::uint32_t> row_start{0};
   std::vector<std::uint32_t> partner;
   // Periodic image: dx = x_i - x_j + shift_x * L_x. With a periodic box, both
-  // have kShiftPad zero bytes past the last pair (the four-wide row test of
-  // contact/RowTest.hpp reads four at a time); without one, both are empty.
+  // have kShiftPad zero bytes past the last pair (the row tests of
+  // contact/RowTest.hpp read four or eight at a time); without one, both are empty.
   std::vector<std::int8_t> shift_x, shift_y;
   std::size_t pairs() const { return partner.size(); }
 };
-inline constexpr std::size_t kShiftPad = 4;
+inline constexpr std::size_t kShiftPad = 8;
 
 // Particle-wall candidates in compressed rows, wall[k] for k in [row_start[i], row_start[i+1]).
 struct WallList {

@@ -1,8 +1,10 @@
 // The pair pass's candidate test (contact/RowTest.hpp): a row worked out by
-// hand, then the four-at-a-time AVX2 version, which runs across rows and stops
-// when the block is full, against the one row, one pair at a time on many
-// random rows (both must fill the block alike, pair for pair).
+// hand, then the four-at-a-time AVX2 version and the eight-at-a-time AVX-512
+// one (contact/RowTestAvx512.hpp, where the build has it), which run across
+// rows and stop when the block is full, against the one row, one pair at a
+// time on many random rows (all must fill the block alike, pair for pair).
 #include "contact/RowTest.hpp"
+#include "contact/RowTestAvx512.hpp"
 
 #include <gtest/gtest.h>
 
@@ -47,12 +49,12 @@ Rows hand_row() {
            {0, 0, -1.5e-3, 0.5e-3}};
   r.pl.row_start = {0, 4, 4, 4, 4, 4};
   r.pl.partner = {1, 2, 3, 4};
-  r.touching = {1, 0, 0, 1, 1, 1, 1, 1}; // 4 pairs + kRowTestPad
+  r.touching = {1, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1}; // 4 pairs + kRowTestPad
   r.history.assign(4 * H, 7.0);
   r.buffer.assign(2 * B, 9.0);
-  r.entry.assign(8, 0);
-  r.lo.assign(8, 0);
-  r.slot.assign(8, 0);
+  r.entry.assign(16, 0);
+  r.lo.assign(16, 0);
+  r.slot.assign(16, 0);
   return r;
 }
 
@@ -89,25 +91,43 @@ TEST(RowTest, OneAtATimeFindsTheContactsOfAHandWorkedRow) {
 }
 
 #ifdef HF_SIMD4
-TEST(RowTest, FourAtATimeFindsTheContactsOfAHandWorkedRow) {
-  check_hand_row([](const RowTestIn& in, Rows& r, std::uint32_t& cross) {
-    PairRows rows;
-    std::vector<std::int32_t> before;
-    rows.index(r.pl, {0}, before);
-    EXPECT_EQ(before[0], -1);
-    std::uint32_t k = 0;
-    std::int32_t at = before[0];
-    const int count = test_pairs_avx2<false, B, H>(in, rows, k, 4, at, cross, r.out(), 0, 4);
-    EXPECT_EQ(k, 4u) << "one chunk";
-    EXPECT_EQ(at, 0) << "on the first row with pairs";
-    return count;
-  });
+// A test over runs of pairs, as test_pairs_avx2 and test_pairs_avx512 are.
+using RunFn = int (*)(const RowTestIn&, const PairRows&, std::uint32_t&, std::uint32_t,
+                      std::int32_t&, std::uint32_t&, const RowTestOut&, int, int);
+
+// The hand-worked row through a run test, into a block of `capacity` lanes.
+int hand_row_in_one_chunk(RunFn fn, int capacity, const RowTestIn& in, Rows& r,
+                          std::uint32_t& cross) {
+  PairRows rows;
+  std::vector<std::int32_t> before;
+  rows.index(r.pl, {0}, before);
+  EXPECT_EQ(before[0], -1);
+  std::uint32_t k = 0;
+  std::int32_t at = before[0];
+  const int count = fn(in, rows, k, 4, at, cross, r.out(), 0, capacity);
+  EXPECT_GE(k, 4u) << "one chunk";
+  EXPECT_EQ(at, 0) << "on the first row with pairs";
+  return count;
 }
 
+TEST(RowTest, FourAtATimeFindsTheContactsOfAHandWorkedRow) {
+  check_hand_row([](const RowTestIn& in, Rows& r, std::uint32_t& cross) {
+    return hand_row_in_one_chunk(test_pairs_avx2<false, B, H>, 4, in, r, cross);
+  });
+}
+#ifdef HF_SIMD8
+TEST(RowTest, EightAtATimeFindsTheContactsOfAHandWorkedRow) {
+  check_hand_row([](const RowTestIn& in, Rows& r, std::uint32_t& cross) {
+    return hand_row_in_one_chunk(test_pairs_avx512<false, B, H>, 8, in, r, cross);
+  });
+}
+#endif
+
 // Random grains, random rows of 0 to 11 partners, some across periodic
-// images, with random touching flags: both versions, run from the same state,
-// must leave the same block, flags, history and buffer.
-template <bool Periodic> void compare_on_random_rows() {
+// images, with random touching flags: the run test `fn` (into a block of
+// `capacity` lanes) and the one-at-a-time test, run from the same state, must
+// leave the same block, flags, history and buffer.
+template <bool Periodic> void compare_on_random_rows(RunFn fn, int capacity) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> coord(0.0, 4e-3), radius(0.4e-3, 0.6e-3);
   const std::uint32_t n = 400, group_end = 250;
@@ -149,9 +169,9 @@ template <bool Periodic> void compare_on_random_rows() {
   for (std::uint32_t i = 0; i < n; ++i)
     count_a = test_row_scalar<Periodic, B, H>(in_a, i, a.pl.row_start[i], a.pl.row_start[i + 1],
                                               cross_a, a.out(), count_a);
-  // The four-wide test in runs: from row 37 (the test's start in a group
-  // other than the first), into a block of 8 lanes emptied into b's arrays
-  // whenever it is full, as the pass flushes it.
+  // The run test: from row 37 (the test's start in a group other than the
+  // first), into a block emptied into b's arrays whenever it is full, as the
+  // pass flushes it.
   const RowTestIn in_b{b.pos.data(), &b.pl, lx, ly, group_end, kInGroup};
   for (std::uint32_t i = 0; i < 37; ++i)
     count_b = test_row_scalar<Periodic, B, H>(in_b, i, b.pl.row_start[i], b.pl.row_start[i + 1],
@@ -159,15 +179,14 @@ template <bool Periodic> void compare_on_random_rows() {
   PairRows rows;
   std::vector<std::int32_t> group_before;
   rows.index(b.pl, {0, 37}, group_before);
-  std::vector<std::uint32_t> entry(8 + kRowTestPad), lo(entry), slot(entry);
+  std::vector<std::uint32_t> entry(std::size_t(capacity) + kRowTestPad), lo(entry), slot(entry);
   const RowTestOut block{entry.data(),      lo.data(),        slot.data(),
                          b.touching.data(), b.history.data(), b.buffer.data()};
   std::uint32_t k = b.pl.row_start[37];
   std::int32_t r = group_before[1];
   int flushes = 0;
   for (;;) {
-    const int count = test_pairs_avx2<Periodic, B, H>(in_b, rows, k, std::uint32_t(pairs), r,
-                                                      cross_b, block, 0, 8);
+    const int count = fn(in_b, rows, k, std::uint32_t(pairs), r, cross_b, block, 0, capacity);
     for (int c = 0; c < count; ++c, ++count_b) {
       b.entry[count_b] = entry[c];
       b.lo[count_b] = lo[c];
@@ -198,11 +217,19 @@ template <bool Periodic> void compare_on_random_rows() {
 }
 
 TEST(RowTest, FourAtATimeMatchesOneAtATimeOnRandomRows) {
-  compare_on_random_rows<false>();
+  compare_on_random_rows<false>(test_pairs_avx2<false, B, H>, 8);
 }
 TEST(RowTest, FourAtATimeMatchesOneAtATimeAcrossPeriodicImages) {
-  compare_on_random_rows<true>();
+  compare_on_random_rows<true>(test_pairs_avx2<true, B, H>, 8);
 }
+#ifdef HF_SIMD8
+TEST(RowTest, EightAtATimeMatchesOneAtATimeOnRandomRows) {
+  compare_on_random_rows<false>(test_pairs_avx512<false, B, H>, 16);
+}
+TEST(RowTest, EightAtATimeMatchesOneAtATimeAcrossPeriodicImages) {
+  compare_on_random_rows<true>(test_pairs_avx512<true, B, H>, 16);
+}
+#endif
 #endif
 
 } // namespace
