@@ -11,11 +11,12 @@
 // What the wider registers buy: the partners are one masked load, the
 // arithmetic and the transposes serve eight pairs, and the touching lanes are
 // packed by the compress instruction instead of a shuffle table. The grains'
-// records are loaded one by one and transposed, not gathered: with
-// vgatherdpd the pass was 16 % slower on the peers' incline (Zen 5), this way
-// 7.5 % faster (docs/performance-levers.md). It writes eight lanes of entry, lo and slot at `count`
-// while count + 8 fits the block, and reads and writes touching[] and the image shifts eight bytes
-// at a time (kRowTestPad and kShiftPad bytes to spare).
+// records are loaded one by one and transposed, not gathered: with vgatherdpd
+// the whole run was x0.84 on the peers' incline (Zen 5), this way x1.06
+// (docs/performance-levers.md). It writes eight lanes of entry, lo and slot
+// at `count` while count + 8 fits the block, and reads and writes touching[]
+// and the image shifts eight bytes at a time (kRowTestPad and kShiftPad
+// bytes to spare).
 #include "contact/RowTest.hpp"
 
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__) &&                      \
