@@ -112,6 +112,17 @@ inline void forget_contact(const RowTestOut& out, std::uint32_t k, std::uint32_t
     out.history[std::size_t(k) * H + q] = 0.0;
 }
 
+// The pairs k + l of a chunk whose bit l is set in `broke` just broke;
+// slot_of[l] is pair k + l's buffer slot (or in_group).
+template <int B, int H>
+inline void forget_contacts(const RowTestOut& out, std::uint32_t k, unsigned broke,
+                            const std::uint32_t* slot_of, std::uint32_t in_group) {
+  for (; broke; broke &= broke - 1) {
+    const int l = __builtin_ctz(broke);
+    forget_contact<B, H>(out, k + l, slot_of[l], in_group);
+  }
+}
+
 // Row i's pairs [k_begin, k_end), one at a time; returns the new count.
 template <bool Periodic, int B, int H>
 inline int test_row_scalar(const RowTestIn& in, std::uint32_t i, std::uint32_t k_begin,
@@ -259,10 +270,7 @@ inline int test_pairs_avx2(const RowTestIn& in, const PairRows& rows, std::uint3
     if (unsigned broke = was & ~touches & valid) { // rare: contacts just broke
       alignas(16) std::uint32_t slot_of[4];
       _mm_store_si128(reinterpret_cast<__m128i*>(slot_of), slots);
-      for (; broke; broke &= broke - 1) {
-        const int l = __builtin_ctz(broke);
-        forget_contact<B, H>(out, k + l, slot_of[l], in.in_group);
-      }
+      forget_contacts<B, H>(out, k, broke, slot_of, in.in_group);
     }
     // The touching lanes, packed to the front, at `count`.
     const __m128i pack =

@@ -132,10 +132,7 @@ inline int test_pairs_avx512(const RowTestIn& in, const PairRows& rows, std::uin
     if (unsigned broke = was & ~touches & valid) { // rare: contacts just broke
       alignas(32) std::uint32_t slot_of[8];
       _mm256_store_si256(reinterpret_cast<__m256i*>(slot_of), slots);
-      for (; broke; broke &= broke - 1) {
-        const int l = __builtin_ctz(broke);
-        forget_contact<B, H>(out, k + l, slot_of[l], in.in_group);
-      }
+      forget_contacts<B, H>(out, k, broke, slot_of, in.in_group);
     }
     // The touching lanes, packed to the front, at `count`.
     const __mmask8 keep = static_cast<__mmask8>(touches);
