@@ -59,6 +59,13 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
   std::vector<ThreadRows> rows(nthreads);
   std::vector<std::size_t> first_row(nthreads + 1, n);
 
+  // Raw pointers, hoisted: the pushes into the thread's rows would otherwise
+  // make the compiler reload every array's address for each candidate.
+  const double *X = s.x.data(), *Y = s.y.data(), *Z = s.z.data(), *R = s.radius.data();
+  const ParticleState* state = s.state.data();
+  const std::uint32_t *cell_start = start.data(), *members = order.data();
+  const bool any_periodic = box.any();
+
 #pragma omp parallel num_threads(nthreads) if (n >= kParallelMin)
   {
     const int t = omp_get_thread_num();
@@ -71,8 +78,9 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
         first = false;
       }
       const auto c = grid.coords(grid.cell_of(i));
-      const bool frozen_i = s.state[i] == ParticleState::frozen;
-      std::uint32_t count = 0;
+      const bool frozen_i = state[i] == ParticleState::frozen;
+      const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
+      const std::size_t before = local.partner.size();
       for (int oz = -1; oz <= 1; ++oz) {
         int shz;
         const int cz = neighbour_cell(c[2], oz, dims[2], false, shz);
@@ -86,26 +94,32 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
             const int cx = neighbour_cell(c[0], ox, dims[0], box.periodic_x, shx);
             if (cx < 0) continue;
             const std::uint32_t cell = grid.cell_index(cx, cy, cz);
-            for (std::uint32_t m = start[cell]; m < start[cell + 1]; ++m) {
-              const std::uint32_t j = order[m];
-              if (j <= i) continue;
-              if (frozen_i && s.state[j] == ParticleState::frozen) continue;
-              const double dx = s.x[i] - s.x[j] + shx * lx;
-              const double dy = s.y[i] - s.y[j] + shy * ly;
-              const double dz = s.z[i] - s.z[j];
-              const double cut = s.radius[i] + s.radius[j] + skin;
+            const std::uint32_t end = cell_start[cell + 1];
+            // A cell's members are in increasing index order (the counting
+            // sort keeps it): skip those up to i, and the cell if all are.
+            std::uint32_t m = cell_start[cell];
+            if (m == end || members[end - 1] <= i) continue;
+            while (members[m] <= i)
+              ++m;
+            const double sx = shx * lx, sy = shy * ly;
+            for (; m < end; ++m) {
+              const std::uint32_t j = members[m];
+              if (frozen_i && state[j] == ParticleState::frozen) continue;
+              const double dx = xi - X[j] + sx;
+              const double dy = yi - Y[j] + sy;
+              const double dz = zi - Z[j];
+              const double cut = ri + R[j] + skin;
               if (dx * dx + dy * dy + dz * dz >= cut * cut) continue;
               local.partner.push_back(j);
-              if (box.any()) {
+              if (any_periodic) {
                 local.sx.push_back(static_cast<std::int8_t>(shx));
                 local.sy.push_back(static_cast<std::int8_t>(shy));
               }
-              ++count;
             }
           }
         }
       }
-      row_count[i] = count;
+      row_count[i] = static_cast<std::uint32_t>(local.partner.size() - before);
     }
   }
   out.row_start.assign(n + 1, 0);
