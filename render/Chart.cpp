@@ -61,6 +61,7 @@ vtkSmartPointer<vtkChartXY> make_chart(const ChartSpec& spec, int font) {
     plot->SetColor(c.color[0], c.color[1], c.color[2], 255);
     plot->SetWidth(c.width);
     plot->SetLabel(c.label);
+    plot->SetLegendVisibility(!c.label.empty()); // error bars and guides stay out of the legend
     if (c.points)
       if (auto* pp = vtkPlotPoints::SafeDownCast(plot)) pp->SetMarkerSize(c.width * 3);
   }
@@ -74,7 +75,9 @@ vtkSmartPointer<vtkChartXY> make_chart(const ChartSpec& spec, int font) {
     // In data units: a log axis keeps its range as log10 internally.
     chart->GetAxis(vtkAxis::LEFT)->SetUnscaledRange((*spec.y_range)[0], (*spec.y_range)[1]);
   }
-  chart->SetShowLegend(spec.legend && spec.curves.size() > 1);
+  const auto labelled = std::count_if(spec.curves.begin(), spec.curves.end(),
+                                      [](const Curve& c) { return !c.label.empty(); });
+  chart->SetShowLegend(spec.legend && labelled > 1);
   if (chart->GetShowLegend()) chart->GetLegend()->GetLabelProperties()->SetFontSize(font - 2);
   return chart;
 }

@@ -58,7 +58,7 @@ heapflow_module(io
 target_include_directories(hf_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hf_io PUBLIC ${HDF5_C_LIBRARIES})
 
-add_library(hf_app STATIC app/RunCommand.cpp app/RunAnalysis.cpp app/Ensemble.cpp app/Verdicts.cpp app/EnergyGuard.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
+add_library(hf_app STATIC app/RunCommand.cpp app/RunAnalysis.cpp app/Ensemble.cpp app/RunPool.cpp app/ReproducePlan.cpp app/Verdicts.cpp app/EnergyGuard.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
                           app/Summary.cpp app/Progress.cpp
                           app/SteerSession.cpp app/SteerScript.cpp)
 target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io hf_analysis CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -66,7 +66,7 @@ target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io hf_analysis CLI11:
 # and hf_app build and test without VTK.
 find_package(MPI REQUIRED COMPONENTS C) # Debian: libopenmpi-dev; only `heapflow sweep` uses it
 add_library(hf_app_render STATIC app/RenderCommand.cpp app/DemoCommand.cpp app/SweepCommand.cpp
-                                 app/ReproduceCommand.cpp app/StudyCommand.cpp)
+                                 app/ReproduceCommand.cpp app/ReproduceReport.cpp app/ReproduceDoc.cpp app/StudyCommand.cpp)
 target_link_libraries(hf_app_render PUBLIC hf_app hf_render MPI::MPI_C)
 target_compile_definitions(hf_app_render PRIVATE HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(heapflow app/main.cpp)

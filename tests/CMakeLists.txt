@@ -28,7 +28,7 @@ heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.
               physics/RollingResistanceTest.cpp physics/HopperTest.cpp
               physics/HardCaseTest.cpp physics/MovingWallTest.cpp)
 heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp app/SteerTest.cpp
-              app/EnsembleTest.cpp app/VerdictTest.cpp)
+              app/EnsembleTest.cpp app/VerdictTest.cpp app/ReproducePlanTest.cpp)
 # Sweeps render their figures: hf_app_render.
 heapflow_test(sweep_tests 2 app/SweepTest.cpp)
 target_link_libraries(sweep_tests PRIVATE hf_app_render)

@@ -1,28 +1,22 @@
 #include "app/Ensemble.hpp"
 
 #include "app/RunAnalysis.hpp"
+#include "app/RunPool.hpp"
 #include "app/Summary.hpp"
 #include "core/Error.hpp"
 #include "scene/SceneSpec.hpp"
 
 #include <fmt/core.h>
 
-#include <fcntl.h>
 #include <omp.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
-
-extern char** environ;
 
 namespace hf {
 namespace {
@@ -32,83 +26,21 @@ std::string seed_dir(const std::string& out, std::int64_t seed) {
   return out + "/seed_" + std::to_string(seed);
 }
 
-// The last line a failed run wrote (its one-line error).
-std::string last_line(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return last;
-}
-
-// One child: this executable with an argument vector (no shell), its output
-// in DIR/log.txt. Returns its pid.
-pid_t spawn_run(const std::vector<std::string>& args, const std::string& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args)
-    argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw RunError("cannot start a run for " + log + ": " + std::strerror(rc));
-  return pid;
-}
-
-std::vector<std::string> run_args(const EnsembleOptions& o, std::int64_t seed,
-                                  const std::string& dir) {
-  std::vector<std::string> a{"heapflow", "run"};
-  if (fs::exists(dir + "/checkpoint.bin")) {
-    a.insert(a.end(), {"--resume", dir}); // the scene and --set come from the checkpoint
-  } else {
-    a.insert(a.end(), {o.scene, "--out", dir, "--set", "scene.seed=" + std::to_string(seed)});
-    for (const auto& s : o.sets)
-      a.insert(a.end(), {"--set", s});
-  }
-  a.insert(a.end(), {"--threads", "1", "--quiet"});
-  if (o.steps > 0) a.insert(a.end(), {"--steps", std::to_string(o.steps)});
-  return a;
-}
-
-// Runs the seeds that have no summary.json yet, `jobs` at a time; returns
-// the failed seeds with their messages.
+// Runs the seeds that have no summary.json yet, `jobs` at a time
+// (app/RunPool.hpp); returns the failed seeds with their messages.
 std::map<std::int64_t, std::string> run_seeds(const EnsembleOptions& o,
                                               const std::vector<std::int64_t>& seeds) {
-  std::vector<std::int64_t> todo;
-  for (auto s : seeds)
-    if (!fs::exists(seed_dir(o.out, s) + "/summary.json")) todo.push_back(s);
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1, omp_get_num_procs());
-  fmt::print("ensemble: {} of {} seeds to run, {} at a time, one thread each\n", todo.size(),
-             seeds.size(), jobs);
-  std::fflush(stdout);
-  std::map<pid_t, std::int64_t> running;
-  std::map<std::int64_t, std::string> failed;
-  std::size_t next = 0, done = 0;
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && int(running.size()) < jobs) {
-      const std::string dir = seed_dir(o.out, todo[next]);
-      fs::create_directories(dir);
-      running[spawn_run(run_args(o, todo[next], dir), dir + "/log.txt")] = todo[next];
-      ++next;
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw RunError(std::string("waiting for the seed runs: ") + std::strerror(errno));
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const std::int64_t seed = it->second;
-    running.erase(it);
-    ++done;
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!ok) failed[seed] = last_line(seed_dir(o.out, seed) + "/log.txt");
-    fmt::print("ensemble: seed {} {} ({} of {})\n", seed, ok ? "done" : "FAILED", done,
-               todo.size());
-    std::fflush(stdout);
+  std::vector<PoolJob> jobs;
+  for (auto s : seeds) {
+    PoolJob j{o.scene, {"scene.seed=" + std::to_string(s)}, seed_dir(o.out, s), o.steps, false};
+    j.sets.insert(j.sets.end(), o.sets.begin(), o.sets.end());
+    jobs.push_back(j);
   }
+  const int slots = o.jobs > 0 ? o.jobs : std::max(1, omp_get_num_procs());
+  const PoolReport report = run_pool(jobs, slots, "ensemble");
+  std::map<std::int64_t, std::string> failed;
+  for (std::size_t k = 0; k < seeds.size(); ++k)
+    if (report.failed.count(jobs[k].dir)) failed[seeds[k]] = report.failed.at(jobs[k].dir);
   return failed;
 }
 
@@ -120,8 +52,9 @@ struct Quantity {
 // What is averaged over the seeds. A wave speed is null in a seed where its
 // family was not detected and resolved: such seeds are left out of its mean,
 // and `n` says how many remain.
-constexpr std::array<Quantity, 11> kQuantities{{
+constexpr std::array<Quantity, 12> kQuantities{{
     {"tau_s", "growth", "tau_s"},
+    {"gamma_per_s", "growth", "gamma_per_s"},
     {"a_inf_m2", "growth", "a_inf_m2"},
     {"t0_s", "growth", "t0_s"},
     {"growth_r2", "growth", "r2"},

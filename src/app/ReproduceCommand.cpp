@@ -1,106 +1,106 @@
 #include "app/ReproduceCommand.hpp"
 
+#include "analysis/LinearFit.hpp"
 #include "app/DemoCommand.hpp"
-#include "app/RenderCommand.hpp"
-#include "app/SweepCommand.hpp"
+#include "app/ReproducePlan.hpp"
+#include "app/ReproduceReport.hpp"
 #include "app/Verdicts.hpp"
+#include "core/Error.hpp"
+#include "io/RunReader.hpp"
+#include "render/Canvas.hpp"
+#include "render/Figures.hpp"
+#include "render/StudyFigures.hpp"
 #include "scene/SceneSpec.hpp"
 
 #include <fmt/core.h>
 
-#include <algorithm>
-#include <cmath>
+#include <omp.h>
+
+#include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 
 namespace hf {
 namespace {
 namespace fs = std::filesystem;
 
-struct Case {
-  std::string scene;
-  double width_m, rate_per_mm;
-  std::string region_max; // the hopper box must span the gap
-};
+std::string iso_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
 
-std::vector<Case> cases(bool quick) {
-  if (quick) {
-    const std::string q = find_scene("ssh_quick");
-    return {{q, 0.04, 100.0, "[0.152, 0.04, 0.32]"},
-            {q, 0.04, 150.0, "[0.152, 0.04, 0.32]"},
-            {q, 0.06, 150.0, "[0.152, 0.06, 0.32]"},
-            {q, 0.06, 200.0, "[0.152, 0.06, 0.32]"}};
-  }
-  // The paper's Fig. 2b channels (L = 200 R, W = 10 R and 20 R at their Q_in)
-  // and each at a lower rate, for Figs. 3 and 4.
-  const std::string w10 = find_scene("ssh_w10"), w20 = find_scene("ssh_w20");
-  return {{w10, 0.04, 160.0, ""},
-          {w10, 0.04, 225.0, ""},
-          {w20, 0.08, 450.0, ""},
-          {w20, 0.08, 650.0, ""}};
+const ReproPoint* point_of(const ReproPlan& plan, const std::string& out, const PoolJob& job) {
+  const std::string name = fs::relative(job.dir, out).begin()->string();
+  for (const auto& p : plan.points)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+// Fig. 5 of a finished run of a paper channel: h(x, t) - <h>(x) over its
+// steady window, drawn from run.h5 before the run folder may be dropped.
+void keep_spacetime_figure(const PoolJob& job, const std::string& png) {
+  const RunReader r(job.dir);
+  if (!r.has_spacetime()) return;
+  std::ifstream in(job.dir + "/analysis.json");
+  const auto a = nlohmann::json::parse(in);
+  const double from = a.contains("steady") ? a["steady"].value("from_s", 0.0) : 0.0;
+  render::Canvas canvas(1024, 640);
+  render::spacetime_figure(canvas, r.spacetime(), from, png);
+}
+
+// Runs what the results folder does not hold yet; returns the failures.
+std::map<std::string, std::string> run_plan(const ReproPlan& plan, const ReproduceOptions& o,
+                                            const std::string& results) {
+  const auto jobs = plan_jobs(plan, o.out, results, find_scene);
+  const int slots = o.jobs > 0 ? o.jobs : std::max(1, omp_get_num_procs());
+  const std::string started = iso_now();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t finished = 0;
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (!jobs.empty()) record_sitting(results, started, 0, 0, slots);
+  auto keep = [&](const PoolJob& j) {
+    const ReproPoint* p = point_of(plan, o.out, j);
+    const bool paper = p && p->paper_channel;
+    keep_results(j, o.out, results, paper);
+    if (paper && j.dir.ends_with("seed_" + std::to_string(p->first_seed)))
+      keep_spacetime_figure(j, (fs::path(results) / ("fig5_" + p->name + ".png")).string());
+  };
+  // Runs that finished after an earlier sitting stopped before keeping them.
+  for (const auto& j : jobs)
+    if (fs::exists(pool_job_result(j))) keep(j);
+  const PoolReport report = run_pool(jobs, slots, "reproduce", [&](const PoolJob& j, bool ok) {
+    if (!ok) return;
+    keep(j);
+    record_sitting(results, started, elapsed(), ++finished, slots);
+  });
+  if (!jobs.empty()) record_sitting(results, started, elapsed(), finished, slots);
+  return report.failed;
 }
 
 } // namespace
 
 nlohmann::json run_reproduce(const ReproduceOptions& o) {
-  std::vector<SweepRun> runs;
-  for (const Case& c : cases(o.quick)) {
-    SweepRun r;
-    r.scene = c.scene;
-    r.swept = {fmt::format("channel.width={}", c.width_m),
-               fmt::format("hopper.rate_per_mm={}", c.rate_per_mm)};
-    r.sets = r.swept;
-    if (!c.region_max.empty()) r.sets.push_back("hopper.region_max=" + c.region_max);
-    runs.push_back(r);
-  }
-  SweepOptions so;
-  so.threads = o.threads;
-  auto sweep = run_sweep_runs(o.out, runs, {"channel.width", "hopper.rate_per_mm"}, so);
-  if (sweep.empty()) return {}; // an MPI rank other than 0
-
-  // Per-run figures (no movies) for the report.
-  for (const auto& row : sweep["runs"]) {
-    RenderOptions r;
-    r.dir = row["dir"];
-    r.view = "side";
-    r.quiet = true;
-    render_run(r);
-  }
-  // The verdicts (app/Verdicts.hpp), in grain diameters of the scenes' hopper grains.
-  const SceneSpec first = load_scene(cases(o.quick).front().scene);
+  const ReproPlan plan = reproduce_plan(o.quick);
+  const std::string results = o.results.empty() ? o.out + "/results" : o.results;
+  fs::create_directories(results);
+  fs::create_directories(o.out);
+  const auto failed =
+      o.only_report ? std::map<std::string, std::string>{} : run_plan(plan, o, results);
+  const SceneSpec first = load_scene(find_scene(plan.points.front().scene));
   const double d = first.hopper ? 2.0 * first.hopper->radius : 0.008;
-  const nlohmann::json claims = judge_claims(sweep["runs"], d);
-  nlohmann::json out = {{"mode", o.quick ? "quick" : "full"}, {"claims", claims}, {"sweep", sweep}};
-  std::ofstream(o.out + "/claims.json") << out.dump(2) << "\n";
-
-  std::string rows, figs;
-  for (const auto& c : claims)
-    rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td><b>{}</b></td><td>{}</td></tr>\n",
-                        c["claim"].get<std::string>(), c["paper"].get<std::string>(),
-                        c["measured"].get<std::string>(), c["verdict"].get<std::string>(),
-                        c["criterion"].get<std::string>());
-  for (const char* f : {"tau_phi.png", "gamma_h.png"})
-    if (fs::exists(fs::path(o.out) / f)) figs += fmt::format("<img src=\"{}\" width=\"560\">\n", f);
-  for (const auto& row : sweep["runs"]) {
-    const std::string rel = fs::relative(row["dir"].get<std::string>(), o.out).string();
-    figs += fmt::format("<h3>{}</h3>\n", rel);
-    for (const char* f : {"growth.png", "outflow.png", "spacetime.png"})
-      if (fs::exists(fs::path(row["dir"].get<std::string>()) / "figures" / f))
-        figs += fmt::format("<img src=\"{}/figures/{}\" width=\"420\">\n", rel, f);
-  }
-  std::ofstream(o.out + "/report.html")
-      << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>heapflow reproduce</title>"
-         "<style>body{font-family:sans-serif;margin:2em} td,th{padding:3px 8px;text-align:left;"
-         "vertical-align:top} tr:nth-child(even){background:#f3f3f3}</style></head><body>\n"
-      << fmt::format("<h1>The paper's claims against heapflow ({} mode)</h1>\n",
-                     o.quick ? "quick" : "full")
-      << "<table><tr><th>claim</th><th>paper</th><th>measured</th><th>verdict</th>"
-         "<th>criterion</th></tr>\n"
-      << rows << "</table>\n<p>Runs: <code>sweep.csv</code>, <code>sweep.json</code>; "
-      << "claims: <code>claims.json</code>.</p>\n"
-      << figs << "</body></html>\n";
-  return out;
+  nlohmann::json study = collect_results(plan, results);
+  study["claims"] = judge_study(study, d);
+  study["failed"] = failed;
+  write_reproduce_outputs(plan, study, results, o);
+  if (!failed.empty())
+    throw RunError(fmt::format("{} run(s) failed (first: {}: {}); the verdicts use the others",
+                               failed.size(), failed.begin()->first, failed.begin()->second));
+  return study;
 }
 
 } // namespace hf

@@ -190,6 +190,30 @@ nlohmann::json speeds_claim(const nlohmann::json& runs, const PaperNumbers& p) {
 
 } // namespace
 
+nlohmann::json claim_row(const nlohmann::json& a) {
+  nlohmann::json row = nlohmann::json::object();
+  auto copy = [&](const char* group, const char* key, const char* as) {
+    if (a.contains(group) && a[group].is_object() && a[group].contains(key))
+      row[as] = a[group][key];
+  };
+  copy("growth", "tau_s", "tau_s");
+  copy("growth", "tau_fit_stderr_s", "tau_fit_stderr_s"); // the fit's own: no error bar
+  if (a.contains("growth") && a["growth"].contains("bootstrap") &&
+      a["growth"]["bootstrap"].contains("tau_stderr_s"))
+    row["tau_bootstrap_stderr_s"] = a["growth"]["bootstrap"]["tau_stderr_s"];
+  copy("steady", "phi_inf_deg_bootstrap_stderr", "phi_inf_bootstrap_stderr_deg");
+  copy("growth", "r2", "growth_r2");
+  copy("growth", "semilog_r2", "semilog_r2");
+  copy("steady", "surface_fit_residual_m", "surface_fit_residual_m");
+  copy("growth", "gamma_per_s", "gamma_per_s");
+  copy("steady", "phi_inf_deg", "phi_inf_deg");
+  copy("steady", "tan_phi_inf", "tan_phi_inf");
+  copy("steady", "flow_height_m", "flow_height_m");
+  copy("waves", "v_surface_m_per_s", "v_surface_m_per_s");
+  copy("waves", "v_up_m_per_s", "v_up_m_per_s");
+  return row;
+}
+
 nlohmann::json judge_claims(const nlohmann::json& runs, double diameter,
                             const PaperNumbers& paper) {
   nlohmann::json claims = nlohmann::json::array();

@@ -19,6 +19,10 @@ struct PaperNumbers {
   double v_up = 0.118;     // [m/s], Fig. 5
 };
 
+// A run's row from its analysis.json: the quantities above (width_m is the
+// caller's: the analysis does not hold it).
+nlohmann::json claim_row(const nlohmann::json& analysis);
+
 // `diameter` is the grain diameter d [m] the flat-surface claim measures in.
 nlohmann::json judge_claims(const nlohmann::json& runs, double diameter,
                             const PaperNumbers& paper = {});

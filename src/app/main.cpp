@@ -104,13 +104,21 @@ int main(int argc, char** argv) {
 
   hf::ReproduceOptions repro;
   auto* repro_cmd = app.add_subcommand(
-      "reproduce", "Run the paper's Figs. 2-5 as a sweep over Q_in and W and write DIR/report.html "
-                   "with each claim beside the measured result (--quick: ssh_quick variants, "
-                   "about 20 minutes on 2 cores; full: the paper's channels, many hours)");
+      "reproduce", "Run the paper's study (points over Q_in and W, each an ensemble of seeds, "
+                   "side by side one thread each) and write the verdicts, the table of points, "
+                   "Figs. 2b, 4a, 4b and 5 and DIR/report.html (--quick: ssh_quick variants, "
+                   "about 20 minutes on 2 cores; full: the paper's channels, hours, across "
+                   "sittings: run it again to go on)");
   repro_cmd->add_flag("--quick", repro.quick, "Small, soft channels instead of the paper's");
-  repro_cmd->add_option("--out", repro.out, "Output directory (default reproduce)");
-  repro_cmd->add_option("--threads", repro.threads, "OpenMP threads per rank")
+  repro_cmd->add_option("--out", repro.out, "Run folders and report.html (default reproduce)");
+  repro_cmd->add_option("--results", repro.results,
+                        "Small results kept per run, figures and verdicts (default OUT/results); "
+                        "a run with its analysis.json here is not run again");
+  repro_cmd->add_option("--doc", repro.doc, "Also write this Markdown page (docs/reproduction.md)");
+  repro_cmd->add_option("--jobs", repro.jobs, "Runs at a time (default: one per core)")
       ->check(CLI::Range(1, 1024));
+  repro_cmd->add_flag("--report-only", repro.only_report,
+                      "Run nothing: the verdicts and figures from the results folder");
 
   hf::StudyOptions study;
   auto* study_cmd = app.add_subcommand("study", "Studies that run many scenes");

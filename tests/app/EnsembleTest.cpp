@@ -69,7 +69,7 @@ TEST(Ensemble, RunsSeedsSideBySideKeepsFinishedOnesAndReportsAFailingOne) {
   // Run again: nothing left to run, the same runs.
   const auto again = test::heapflow("run " + scene + " --seeds 2 --out " + dir);
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_NE(again.out.find("0 of 2 seeds to run"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("0 of 2 runs to do"), std::string::npos) << again.out;
   // A seed that cannot resume fails alone: exit 3, the other is kept.
   fs::remove(dir + "/seed_2/summary.json");
   std::ofstream(dir + "/seed_2/checkpoint.bin") << "not a checkpoint";
