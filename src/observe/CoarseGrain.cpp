@@ -79,8 +79,16 @@ void for_column(const ParticleStore& s, const CgGrid& g, const CgOptions& o, con
     for (std::size_t n = ix.start[std::size_t(q)]; n < ix.start[std::size_t(q) + 1]; ++n)
       visit(ix.order[n], s.x[ix.order[n]]);
   if (!o.mirror_x) return;
+  // Only grains within c of the wall have an image; they are in the columns
+  // around the wall's, so only those are read (in the same order as all
+  // would be: the sums do not change). Over every grain for every column,
+  // this loop was a fifth of the fields' cost in the paper's channel.
   const double wall = *o.mirror_x;
-  for (std::size_t n = 0; n < ix.order.size(); ++n) {
+  const long wall_col = long(std::floor((wall - g.x0) / g.dx)) + 1; // shifted as in index_columns
+  const long q_lo = std::max(0L, wall_col - ix.reach);
+  const long q_hi = std::min(long(ix.start.size()) - 2, wall_col + ix.reach);
+  if (q_lo > q_hi) return;
+  for (std::size_t n = ix.start[std::size_t(q_lo)]; n < ix.start[std::size_t(q_hi) + 1]; ++n) {
     const std::size_t i = ix.order[n];
     if (std::abs(s.x[i] - wall) < c) visit(i, 2.0 * wall - s.x[i]);
   }
