@@ -2,6 +2,10 @@
 
 #include <omp.h>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,7 +46,72 @@ inline int neighbour_cell(int c, int offset, int dim, bool periodic, int& shift)
 struct ThreadRows {
   std::vector<std::uint32_t> partner;
   std::vector<std::int8_t> sx, sy;
+  std::vector<std::uint32_t> candidates; // one row's, reused
 };
+
+// Appends a cell's members to the row's candidates (buf[0, n) in use): a
+// cell holds a few grains, so one masked copy of eight instead of a call to
+// memmove, which cost 8 % of a step in the paper's channel (perf).
+void append_candidates(const std::uint32_t* from, std::size_t count,
+                       std::vector<std::uint32_t>& buf, std::size_t& n) {
+  if (buf.size() < n + count + 8) buf.resize(2 * (n + count + 8));
+  std::uint32_t* to = buf.data() + n;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  for (std::size_t k = 0; k < count; k += 8) {
+    const __mmask8 lanes = count - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (count - k)) - 1);
+    _mm256_mask_storeu_epi32(to + k, lanes, _mm256_maskz_loadu_epi32(lanes, from + k));
+  }
+#else
+  for (std::size_t k = 0; k < count; ++k)
+    to[k] = from[k];
+#endif
+  n += count;
+}
+
+// The contact-distance test of row i on its candidates j (in order), keeping
+// those closer than r_i + r_j + skin: the scalar loop's operations, in its
+// order, eight lanes at a time with AVX-512 (FP contraction is off, so each
+// lane rounds as the scalar code does and the list is the same, pair for pair).
+struct RowTestInput {
+  const double *x, *y, *z, *r;
+  double xi, yi, zi, ri, skin;
+};
+void keep_touching(const RowTestInput& in, const std::uint32_t* cand, std::size_t n,
+                   std::vector<std::uint32_t>& out) {
+  const std::size_t at = out.size();
+  out.resize(at + n);
+  std::uint32_t* dst = out.data() + at;
+  std::size_t k = 0, kept = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  const __m512d xi = _mm512_set1_pd(in.xi), yi = _mm512_set1_pd(in.yi), zi = _mm512_set1_pd(in.zi),
+                ri = _mm512_set1_pd(in.ri), skin = _mm512_set1_pd(in.skin);
+  for (; k < n; k += 8) {
+    const __mmask8 lanes = n - k >= 8 ? __mmask8(0xff) : __mmask8((1u << (n - k)) - 1);
+    const __m256i j = _mm256_maskz_loadu_epi32(lanes, cand + k);
+    const __m512d zero = _mm512_setzero_pd();
+    const __m512d dx = _mm512_sub_pd(xi, _mm512_mask_i32gather_pd(zero, lanes, j, in.x, 8));
+    const __m512d dy = _mm512_sub_pd(yi, _mm512_mask_i32gather_pd(zero, lanes, j, in.y, 8));
+    const __m512d dz = _mm512_sub_pd(zi, _mm512_mask_i32gather_pd(zero, lanes, j, in.z, 8));
+    const __m512d cut =
+        _mm512_add_pd(_mm512_add_pd(ri, _mm512_mask_i32gather_pd(zero, lanes, j, in.r, 8)), skin);
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                     _mm512_mul_pd(dz, dz));
+    // Kept unless d2 >= cut^2, as the scalar test (a NaN is kept, as there).
+    const __mmask8 keep = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(cut, cut), _CMP_NGE_UQ);
+    _mm256_mask_compressstoreu_epi32(dst + kept, keep, j);
+    kept += std::size_t(__builtin_popcount(keep));
+  }
+#else
+  for (; k < n; ++k) {
+    const std::uint32_t j = cand[k];
+    const double dx = in.xi - in.x[j], dy = in.yi - in.y[j], dz = in.zi - in.z[j];
+    const double cut = in.ri + in.r[j] + in.skin;
+    if (dx * dx + dy * dy + dz * dz >= cut * cut) continue;
+    dst[kept++] = j;
+  }
+#endif
+  out.resize(at + kept);
+}
 } // namespace
 
 void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
@@ -81,6 +150,10 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
       const bool frozen_i = state[i] == ParticleState::frozen;
       const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
       const std::size_t before = local.partner.size();
+      // Rows of free grains in a box without periodic images take the
+      // vector test; the others the scalar loop (frozen pairs are skipped).
+      const bool fast = !any_periodic && !frozen_i;
+      std::size_t ncand = 0;
       for (int oz = -1; oz <= 1; ++oz) {
         int shz;
         const int cz = neighbour_cell(c[2], oz, dims[2], false, shz);
@@ -101,6 +174,10 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
             if (m == end || members[end - 1] <= i) continue;
             while (members[m] <= i)
               ++m;
+            if (fast) { // the row's candidates, tested together below
+              append_candidates(members + m, end - m, local.candidates, ncand);
+              continue;
+            }
             const double sx = shx * lx, sy = shy * ly;
             for (; m < end; ++m) {
               const std::uint32_t j = members[m];
@@ -119,6 +196,9 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
           }
         }
       }
+      if (fast)
+        keep_touching({X, Y, Z, R, xi, yi, zi, ri, skin}, local.candidates.data(), ncand,
+                      local.partner);
       row_count[i] = static_cast<std::uint32_t>(local.partner.size() - before);
     }
   }
