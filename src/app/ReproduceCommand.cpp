@@ -73,11 +73,14 @@ std::map<std::string, std::string> run_plan(const ReproPlan& plan, const Reprodu
   // Runs that finished after an earlier sitting stopped before keeping them.
   for (const auto& j : jobs)
     if (fs::exists(pool_job_result(j))) keep(j);
-  const PoolReport report = run_pool(jobs, slots, "reproduce", [&](const PoolJob& j, bool ok) {
-    if (!ok) return;
-    keep(j);
-    record_sitting(results, started, elapsed(), ++finished, slots);
-  });
+  const PoolReport report = run_pool(
+      jobs, slots, "reproduce",
+      [&](const PoolJob& j, bool ok) {
+        if (!ok) return;
+        keep(j);
+        record_sitting(results, started, elapsed(), ++finished, slots);
+      },
+      [&] { record_sitting(results, started, elapsed(), finished, slots); });
   if (!jobs.empty()) record_sitting(results, started, elapsed(), finished, slots);
   return report.failed;
 }

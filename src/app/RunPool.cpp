@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 extern char** environ;
 
@@ -77,6 +78,21 @@ std::vector<std::string> run_args(const PoolJob& j) {
   return a;
 }
 
+// waitpid for any child, calling tick() every 30 s while none has ended.
+pid_t wait_for_child(int& status, const std::function<void()>& tick) {
+  using Clock = std::chrono::steady_clock;
+  auto last = Clock::now();
+  for (;;) {
+    const pid_t pid = waitpid(-1, &status, tick ? WNOHANG : 0);
+    if (pid != 0) return pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    if (Clock::now() - last >= std::chrono::seconds(30)) {
+      tick();
+      last = Clock::now();
+    }
+  }
+}
+
 struct Running {
   std::size_t job;
   bool analysing;
@@ -90,7 +106,8 @@ std::string pool_job_result(const PoolJob& job) {
 }
 
 PoolReport run_pool(const std::vector<PoolJob>& jobs, int slots, const std::string& label,
-                    const std::function<void(const PoolJob&, bool)>& done) {
+                    const std::function<void(const PoolJob&, bool)>& done,
+                    const std::function<void()>& tick) {
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < jobs.size(); ++k)
     if (!fs::exists(pool_job_result(jobs[k]))) todo.push_back(k);
@@ -121,7 +138,7 @@ PoolReport run_pool(const std::vector<PoolJob>& jobs, int slots, const std::stri
       running[spawn(run_args(jobs[k]), log_of(k))] = {k, false, std::chrono::steady_clock::now()};
     }
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    const pid_t pid = wait_for_child(status, tick);
     if (pid < 0) throw RunError(std::string("waiting for the runs: ") + std::strerror(errno));
     const auto it = running.find(pid);
     if (it == running.end()) continue;

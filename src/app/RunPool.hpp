@@ -28,10 +28,12 @@ struct PoolReport {
 };
 
 // Runs the jobs not done yet; `done(job, ok)` is called in this process as
-// each ends (to collect its results before the next starts). `label` leads
-// the progress lines.
+// each ends (to collect its results before the next starts), and `tick()`
+// about every 30 s while they run (to record progress that a stop must not
+// lose). `label` leads the progress lines.
 PoolReport run_pool(const std::vector<PoolJob>& jobs, int slots, const std::string& label,
-                    const std::function<void(const PoolJob&, bool)>& done = {});
+                    const std::function<void(const PoolJob&, bool)>& done = {},
+                    const std::function<void()>& tick = {});
 
 // The file a finished job leaves: DIR/analysis.json or DIR/summary.json.
 std::string pool_job_result(const PoolJob& job);
