@@ -9,6 +9,7 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -56,6 +57,19 @@ vtkSmartPointer<vtkImageData> Canvas::capture() {
 
 void Canvas::write_png(const std::string& path) {
   render::write_png(capture(), path);
+}
+
+void Canvas::write_grey_png(const std::string& path) {
+  auto rgb = capture();
+  auto grey = vtkSmartPointer<vtkImageData>::New();
+  grey->SetDimensions(m_width, m_height, 1);
+  grey->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  const auto* px = static_cast<const std::uint8_t*>(rgb->GetScalarPointer());
+  auto* g = static_cast<std::uint8_t*>(grey->GetScalarPointer());
+  for (std::size_t k = 0; k < std::size_t(m_width) * std::size_t(m_height); ++k)
+    g[k] = std::uint8_t(
+        std::lround(0.299 * px[3 * k] + 0.587 * px[3 * k + 1] + 0.114 * px[3 * k + 2]));
+  render::write_png(grey, path);
 }
 
 std::vector<std::uint8_t> Canvas::rgb_top_down() {

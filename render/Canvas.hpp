@@ -34,6 +34,9 @@ public:
   vtkSmartPointer<vtkImageData> capture();
   // Renders and writes a PNG file (throws std::runtime_error on failure).
   void write_png(const std::string& path);
+  // One grey channel (the luminance, Rec. 601): a third of the file for a
+  // grey figure such as the space-time diagram.
+  void write_grey_png(const std::string& path);
   // Renders and returns the RGB bytes, top row first (as video encoders expect).
   std::vector<std::uint8_t> rgb_top_down();
   std::string gl_description() const { return m_context->description(); }

@@ -39,16 +39,38 @@ const ReproPoint* point_of(const ReproPlan& plan, const std::string& out, const 
   return nullptr;
 }
 
-// Fig. 5 of a finished run of a paper channel: h(x, t) - <h>(x) over its
-// steady window, drawn from run.h5 before the run folder may be dropped.
-void keep_spacetime_figure(const PoolJob& job, const std::string& png) {
-  const RunReader r(job.dir);
+// Fig. 5 of a finished run of a paper channel: h(x, t) - <h>(x) over the
+// first 2 s of its steady window (the paper's figure spans a few seconds; over
+// the whole window a feature at 2 m/s is a horizontal streak), drawn from
+// run.h5 before the run folder may be dropped.
+void keep_spacetime_figure(const std::string& run_dir, const std::string& png) {
+  if (!fs::exists(run_dir + "/run.h5") || !fs::exists(run_dir + "/analysis.json")) return;
+  const RunReader r(run_dir);
   if (!r.has_spacetime()) return;
-  std::ifstream in(job.dir + "/analysis.json");
+  std::ifstream in(run_dir + "/analysis.json");
   const auto a = nlohmann::json::parse(in);
   const double from = a.contains("steady") ? a["steady"].value("from_s", 0.0) : 0.0;
-  render::Canvas canvas(1024, 640);
-  render::spacetime_figure(canvas, r.spacetime(), from, png);
+  SpaceTime h = r.spacetime(), window = h;
+  window.t.clear();
+  window.h.clear();
+  for (std::size_t k = 0; k < h.t.size(); ++k)
+    if (h.t[k] >= from && h.t[k] <= from + 2.0) {
+      window.t.push_back(h.t[k]);
+      window.h.insert(window.h.end(), h.h.begin() + std::ptrdiff_t(k * h.x.size()),
+                      h.h.begin() + std::ptrdiff_t((k + 1) * h.x.size()));
+    }
+  render::Canvas canvas(800, 500);
+  render::spacetime_figure(canvas, window, from, "");
+  canvas.write_grey_png(png);
+}
+
+// Fig. 5 for each paper channel whose first seed's run is still on disk.
+void spacetime_figures(const ReproPlan& plan, const std::string& out, const std::string& results) {
+  for (const auto& p : plan.points)
+    if (p.paper_channel)
+      keep_spacetime_figure(
+          (fs::path(out) / p.name / ("seed_" + std::to_string(p.first_seed))).string(),
+          (fs::path(results) / ("fig5_" + p.name + ".png")).string());
 }
 
 // Runs what the results folder does not hold yet; returns the failures.
@@ -68,7 +90,7 @@ std::map<std::string, std::string> run_plan(const ReproPlan& plan, const Reprodu
     const bool paper = p && p->paper_channel;
     keep_results(j, o.out, results, paper);
     if (paper && j.dir.ends_with("seed_" + std::to_string(p->first_seed)))
-      keep_spacetime_figure(j, (fs::path(results) / ("fig5_" + p->name + ".png")).string());
+      keep_spacetime_figure(j.dir, (fs::path(results) / ("fig5_" + p->name + ".png")).string());
   };
   // Runs that finished after an earlier sitting stopped before keeping them.
   for (const auto& j : jobs)
@@ -94,6 +116,7 @@ nlohmann::json run_reproduce(const ReproduceOptions& o) {
   fs::create_directories(o.out);
   const auto failed =
       o.only_report ? std::map<std::string, std::string>{} : run_plan(plan, o, results);
+  spacetime_figures(plan, o.out, results);
   const SceneSpec first = load_scene(find_scene(plan.points.front().scene));
   const double d = first.hopper ? 2.0 * first.hopper->radius : 0.008;
   nlohmann::json study = collect_results(plan, results);

@@ -5,6 +5,7 @@
 #include "app/Progress.hpp"
 #include "app/Summary.hpp"
 #include "core/Error.hpp"
+#include "core/Log.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/RunWriter.hpp"
 #include "scene/Build.hpp"
@@ -16,8 +17,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 namespace hf {
 
@@ -28,6 +31,24 @@ std::int64_t next_multiple(std::int64_t done, std::int64_t every, std::int64_t t
   if (done >= total) return total + 1;
   return std::min(total, (done / every + 1) * every);
 }
+// The scene a checkpoint was made from: its stored text (version 2), with a
+// warning if the file now says something else; a version 1 checkpoint has
+// only the path.
+SceneSpec resumed_scene(const CheckpointHeader& h) {
+  if (h.scene_text.empty()) return load_scene(h.scene, h.sets);
+  std::ifstream in(h.scene, std::ios::binary);
+  std::stringstream now;
+  now << in.rdbuf();
+  if (!in)
+    log::warn("resume: the scene file {} is gone; resuming from the text in the checkpoint",
+              h.scene);
+  else if (now.str() != h.scene_text)
+    log::warn("resume: {} has changed since the run started; resuming from the text in the "
+              "checkpoint, as the run began",
+              h.scene);
+  return load_scene_text(h.scene_text, h.scene, h.sets);
+}
+
 } // namespace
 
 nlohmann::json run_scene(const RunOptions& options) {
@@ -41,7 +62,7 @@ nlohmann::json run_scene(const RunOptions& options) {
     if (o.steps == 0) o.steps = resume->total_steps;
   }
   if (o.threads > 0) omp_set_num_threads(o.threads);
-  const SceneSpec spec = load_scene(o.scene, o.sets);
+  const SceneSpec spec = resume ? resumed_scene(*resume) : load_scene(o.scene, o.sets);
   BuiltScene built = build(spec);
   Simulation& sim = *built.sim;
   const std::int64_t total = o.steps > 0 ? o.steps : built.derived.steps;
@@ -91,7 +112,8 @@ nlohmann::json run_scene(const RunOptions& options) {
                                             : std::max<std::int64_t>(1, total / 10);
   std::int64_t next_checkpoint =
       o.out.empty() ? total + 1 : next_multiple(done, checkpoint_every, total);
-  const CheckpointHeader header{o.scene, o.sets, total, 0};
+  const CheckpointHeader header{std::filesystem::absolute(spec.file).string(), spec.text, o.sets,
+                                total, 0};
   auto checkpoint = [&] {
     CheckpointHeader h = header;
     h.step = sim.step_count();

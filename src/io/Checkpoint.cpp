@@ -6,6 +6,10 @@
 
 #include <fmt/core.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +17,9 @@
 
 namespace hf {
 namespace {
-constexpr char kMagic[8] = {'H', 'F', 'C', 'K', 'P', 'T', '1', '\n'};
+// Version 2 holds the scene's text; version 1 (only its path) is still read.
+constexpr char kMagic[8] = {'H', 'F', 'C', 'K', 'P', 'T', '2', '\n'};
+constexpr char kMagicV1[8] = {'H', 'F', 'C', 'K', 'P', 'T', '1', '\n'};
 constexpr std::size_t kDigest = 64; // hex SHA-256
 
 std::string digest(const std::string& payload) {
@@ -24,6 +30,7 @@ std::string digest(const std::string& payload) {
 
 void write_header(std::ostream& out, const CheckpointHeader& h) {
   write_string(out, h.scene);
+  write_string(out, h.scene_text);
   write_pod(out, static_cast<std::uint64_t>(h.sets.size()));
   for (const auto& s : h.sets)
     write_string(out, s);
@@ -31,9 +38,10 @@ void write_header(std::ostream& out, const CheckpointHeader& h) {
   write_pod(out, h.step);
 }
 
-CheckpointHeader read_header(std::istream& in) {
+CheckpointHeader read_header(std::istream& in, int version) {
   CheckpointHeader h;
   read_string(in, h.scene);
+  if (version >= 2) read_string(in, h.scene_text);
   std::uint64_t n = 0;
   read_pod(in, n);
   if (n > 10000) throw std::runtime_error("corrupt override count");
@@ -45,16 +53,22 @@ CheckpointHeader read_header(std::istream& in) {
   return h;
 }
 
-// The payload of a checked file, or RunError naming what is wrong.
-std::string read_payload(const std::string& dir) {
+// The payload of a checked file, or RunError naming what is wrong; `version`
+// is the format's.
+std::string read_payload(const std::string& dir, int& version) {
   const std::string path = checkpoint_path(dir);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw RunError(fmt::format("{}: no checkpoint to resume from", path));
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string file = buf.str();
-  if (file.size() < sizeof kMagic || file.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0)
+  const auto has = [&](const char* magic) {
+    return file.size() >= sizeof kMagic &&
+           file.compare(0, sizeof kMagic, magic, sizeof kMagic) == 0;
+  };
+  if (!has(kMagic) && !has(kMagicV1))
     throw RunError(fmt::format("{}: not a heapflow checkpoint (bad magic)", path));
+  version = has(kMagic) ? 2 : 1;
   std::uint64_t size = 0;
   if (file.size() < sizeof kMagic + sizeof size)
     throw RunError(fmt::format("{}: truncated ({} bytes)", path, file.size()));
@@ -95,20 +109,40 @@ std::string checkpoint_bytes(const CheckpointHeader& header, const Simulation& s
 }
 
 void write_checkpoint_bytes(const std::string& dir, const std::string& bytes) {
+  // Temporary file, every byte checked, fsync, then rename: a full disk or a
+  // crash leaves the last good checkpoint in place.
   const std::string path = checkpoint_path(dir), tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) throw RunError(fmt::format("{}: cannot write the checkpoint", tmp));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw RunError(fmt::format("{}: cannot write the checkpoint: {}", tmp, std::strerror(errno)));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      std::filesystem::remove(tmp);
+      throw RunError(fmt::format("{}: cannot write the checkpoint ({} of {} bytes): {}", tmp, done,
+                                 bytes.size(), std::strerror(err)));
+    }
+    done += std::size_t(n);
+  }
+  const bool synced = ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!synced) {
+    std::filesystem::remove(tmp);
+    throw RunError(fmt::format("{}: cannot write the checkpoint: {}", tmp, std::strerror(err)));
   }
   std::filesystem::rename(tmp, path);
 }
 
 CheckpointHeader read_checkpoint_header(const std::string& dir) {
-  std::istringstream in(read_payload(dir));
+  int version = 0;
+  std::istringstream in(read_payload(dir, version));
   try {
-    return read_header(in);
+    return read_header(in, version);
   } catch (const std::exception& e) {
     throw RunError(fmt::format("{}: {}", checkpoint_path(dir), e.what()));
   }
@@ -117,9 +151,10 @@ CheckpointHeader read_checkpoint_header(const std::string& dir) {
 void read_checkpoint(const std::string& dir, Simulation& sim, SeriesStore& series,
                      const std::vector<std::unique_ptr<Observer>>& observers) {
   const std::string path = checkpoint_path(dir);
-  std::istringstream in(read_payload(dir));
+  int version = 0;
+  std::istringstream in(read_payload(dir, version));
   try {
-    read_header(in);
+    read_header(in, version);
     std::uint64_t n = 0;
     read_pod(in, n);
     if (n != observers.size())

@@ -13,7 +13,8 @@
 namespace hf {
 
 struct CheckpointHeader {
-  std::string scene;             // scene file of the run
+  std::string scene;             // scene file of the run (absolute path)
+  std::string scene_text;        // its text when the run started (empty in version 1 files)
   std::vector<std::string> sets; // its --set overrides
   std::int64_t total_steps = 0;  // the run's target
   std::int64_t step = 0;         // the step the checkpoint holds

@@ -191,13 +191,18 @@ FieldObserveSpec load_fields(TomlReader& fo, const SceneSpec& s) {
 } // namespace
 
 SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  SceneSpec s;
-  s.file = path;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the scene file", path));
   std::stringstream buf;
   buf << in.rdbuf();
-  s.text = buf.str();
+  return load_scene_text(buf.str(), path, overrides);
+}
+
+SceneSpec load_scene_text(const std::string& text, const std::string& path,
+                          const std::vector<std::string>& overrides) {
+  SceneSpec s;
+  s.file = path;
+  s.text = text;
   toml::table root;
   try {
     root = toml::parse(s.text, path);

@@ -158,5 +158,9 @@ struct SceneSpec {
 // Reads and validates a scene file; overrides are "dotted.key=value" strings
 // (the command line's --set), applied before validation.
 SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from a scene's text; `path` names it in messages (a resume reads
+// the text its checkpoint holds, whatever the file holds now).
+SceneSpec load_scene_text(const std::string& text, const std::string& path,
+                          const std::vector<std::string>& overrides = {});
 
 } // namespace hf

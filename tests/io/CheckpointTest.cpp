@@ -131,3 +131,34 @@ TEST(Checkpoint, ResumeCarriesTheFieldAveragesAndTheirSeries) {
 }
 
 } // namespace hf
+
+namespace hf {
+namespace {
+
+// A scene file edited between a run and its resume (k_n ten times stiffer)
+// must not change the resumed run: it goes on from the text it started with,
+// warns, and ends in the state of the run made in one go; from another
+// folder, with the run started from a relative path.
+TEST(Checkpoint, ResumeUsesTheSceneTextItStartedWithAndWarnsOfAnEdit) {
+  namespace fs = std::filesystem;
+  const std::string root = "/tmp/hf_ckpt_edited", whole = root + "/whole", split = root + "/split";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  fs::copy_file(test::scene_path("ssh_quick"), root + "/scene.toml");
+  run_ok("run " + root + "/scene.toml --out " + whole + " --steps 6000");
+  const auto r0 = test::command("cd " + root + " && " + std::string(HEAPFLOW_BINARY) +
+                                " run scene.toml --out split --steps 3000 --quiet --threads 1");
+  ASSERT_EQ(r0.exit_code, 0) << r0.err;
+  std::string text = test::slurp(root + "/scene.toml");
+  const auto at = text.find("k_n = 4.0e3");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 11, "k_n = 4.0e4");
+  std::ofstream(root + "/scene.toml") << text;
+  const auto r = test::heapflow("run --resume " + split + " --steps 6000 --quiet --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("has changed since the run started"), std::string::npos) << r.err;
+  EXPECT_EQ(summary(whole)["state_sha256"], summary(split)["state_sha256"]);
+}
+
+} // namespace
+} // namespace hf
