@@ -1,5 +1,7 @@
 #include "io/H5Handle.hpp"
 
+#include "core/Error.hpp"
+
 #include <algorithm>
 
 namespace hf::h5 {
@@ -37,6 +39,29 @@ void write_fixed(hid_t parent, const std::string& name, hid_t type, const T* dat
           ("write dataset " + name).c_str());
 }
 } // namespace
+
+void quiet_errors() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+std::string last_error() {
+  std::string innermost;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
+        if (e->desc) *static_cast<std::string*>(out) = e->desc; // downward: the last is innermost
+        (void)n;
+        return 0;
+      },
+      &innermost);
+  return innermost;
+}
+
+void fail(const std::string& what) {
+  const std::string why = last_error();
+  H5Eclear2(H5E_DEFAULT);
+  throw RunError("HDF5: cannot " + what + (why.empty() ? "" : " (" + why + ")"));
+}
 
 Handle create_group(hid_t parent, const std::string& name) {
   return Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,

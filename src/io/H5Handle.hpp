@@ -10,12 +10,20 @@
 
 namespace hf::h5 {
 
+// Turns HDF5's own printing of its error stack off (heapflow reports one
+// line, with the innermost error's text: last_error()). Idempotent.
+void quiet_errors();
+// The innermost message of HDF5's current error stack, or "" when empty.
+std::string last_error();
+// Throws RunError "HDF5: cannot <what> (<HDF5's reason>)".
+[[noreturn]] void fail(const std::string& what);
+
 class Handle {
 public:
   using Closer = herr_t (*)(hid_t);
   Handle() = default;
   Handle(hid_t id, Closer close, const char* what) : m_id(id), m_close(close) {
-    if (id < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+    if (id < 0) fail(what);
   }
   Handle(Handle&& o) noexcept : m_id(std::exchange(o.m_id, -1)), m_close(o.m_close) {}
   Handle& operator=(Handle&& o) noexcept {
@@ -42,7 +50,7 @@ private:
 };
 
 inline void check(herr_t status, const char* what) {
-  if (status < 0) throw std::runtime_error(std::string("HDF5: cannot ") + what);
+  if (status < 0) fail(what);
 }
 
 Handle create_group(hid_t parent, const std::string& name);

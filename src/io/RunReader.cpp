@@ -79,14 +79,18 @@ std::vector<std::string> children(hid_t file, const std::string& group) {
 } // namespace
 
 RunReader::RunReader(const std::string& dir) : m_path(dir + "/run.h5") {
+  h5::quiet_errors();
   h5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create a file access list");
   // The writer takes no lock either (docs/data-format.md): read while a run writes.
   H5Pset_file_locking(fapl.get(), false, true);
-  H5E_BEGIN_TRY {
-    m_file = h5::Handle(H5Fopen(m_path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, "open");
+  const hid_t id = H5Fopen(m_path.c_str(), H5F_ACC_RDONLY, fapl.get());
+  if (id < 0) {
+    const std::string why = h5::last_error();
+    H5Eclear2(H5E_DEFAULT);
+    throw InputError(m_path + ": cannot open as HDF5" + (why.empty() ? "" : " (" + why + ")") +
+                     ": not a heapflow run, or a damaged one");
   }
-  H5E_END_TRY;
-  if (!m_file) throw InputError(m_path + ": cannot open (not a heapflow run directory?)");
+  m_file = h5::Handle(id, H5Fclose, "open");
   m_frames = children(m_file.get(), "/frames");
 }
 

@@ -60,6 +60,7 @@ h5::Handle file_access() {
 
 RunWriter::RunWriter(const RunWriterParams& p, const SeriesStore& series, bool resume)
     : m_p(p), m_series(series) {
+  h5::quiet_errors();
   std::filesystem::create_directories(p.dir);
   const std::string path = p.dir + "/run.h5";
   h5::Handle fapl = file_access();

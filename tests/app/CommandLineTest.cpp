@@ -149,4 +149,21 @@ TEST(CommandLine, EnergyGuardStopsACoarseStepRunThatGainsEnergy) {
                                    "_fine --quiet --set time.energy_guard=true");
   EXPECT_EQ(fine.exit_code, 0) << fine.err;
 }
+// A damaged run.h5 gives one line naming the file and HDF5's reason, exit
+// 2, and no HDF5 error stack (HDF5's own printing is off).
+TEST(CommandLine, TruncatedRunFileIsAOneLineError) {
+  namespace fs = std::filesystem;
+  const std::string dir = "/tmp/hf_truncated_run";
+  fs::remove_all(dir);
+  const auto r0 = test::heapflow("run " + test::scene_path("ssh_quick") + " --out " + dir +
+                                 " --steps 500 --quiet --threads 1");
+  ASSERT_EQ(r0.exit_code, 0) << r0.err;
+  fs::resize_file(dir + "/run.h5", fs::file_size(dir + "/run.h5") / 2);
+  const auto r = test::heapflow("analyze " + dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(dir + "/run.h5: cannot open as HDF5 (truncated file"), std::string::npos)
+      << r.err;
+}
+
 } // namespace hf

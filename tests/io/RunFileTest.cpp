@@ -111,8 +111,11 @@ TEST(RunFile, HoldsSceneFramesSeriesAndSpacetimeAndTheXdmfMatches) {
   H5Fclose(file);
 }
 
+// Killed at three moments after its first two frames are indexed (timed
+// from then, not from the start: on a loaded machine the start alone took
+// more than 0.7 s and the test failed for that).
 TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
-  for (int delay_ms : {700, 1300, 2100}) {
+  for (int delay_ms : {0, 600, 1400}) {
     const std::string dir = "/tmp/hf_sigkill_" + std::to_string(delay_ms);
     std::filesystem::remove_all(dir);
     const pid_t pid = fork();
@@ -123,6 +126,12 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
             "output.frames_every_s=0.005", "--set", "output.flush_every_s=0.005",
             static_cast<char*>(nullptr));
       _exit(127);
+    }
+    for (int waited = 0; waited < 60000; waited += 20) {
+      if (std::filesystem::exists(dir + "/run.xdmf") &&
+          xdmf_frames(test::slurp(dir + "/run.xdmf")) >= 2)
+        break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     // The writer holds no lock: the file opens while the run is still writing
@@ -145,7 +154,7 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
     ASSERT_GE(file, 0) << "run.h5 does not open after SIGKILL at " << delay_ms << " ms";
     const hsize_t frames = frame_count(file);
     const std::size_t indexed = xdmf_frames(test::slurp(dir + "/run.xdmf"));
-    std::printf("killed at %d ms: %llu frames in run.h5, %zu in run.xdmf\n", delay_ms,
+    std::printf("killed %d ms after 2 frames: %llu frames in run.h5, %zu in run.xdmf\n", delay_ms,
                 static_cast<unsigned long long>(frames), indexed);
     EXPECT_GE(indexed, 2u) << "killed before two frames were flushed";
     // The XDMF is replaced after each flush, so it may lag by the frame being written.

@@ -3,8 +3,10 @@
 // range, no anti-aliasing). Run with --update-baselines to rewrite them, on
 // purpose only; a failing comparison writes the test and diff images to
 // <build>/tests/render_failures/.
+#include "core/Error.hpp"
 #include "render/Figures.hpp"
 #include "render/ImageCompare.hpp"
+#include "render/Movie.hpp"
 #include "render/Snapshot.hpp"
 
 #include <vtkImageData.h>
@@ -192,4 +194,27 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--update-baselines") == 0) g_update = true;
   return RUN_ALL_TESTS();
+}
+
+// A movie path with quotes and a space reaches ffmpeg as one argument (no
+// shell: it was pasted into one in single quotes), and an odd frame size is
+// an input error, not an internal one.
+TEST(Render, MovieTakesAnyPathAndRefusesAnOddSize) {
+  namespace fs = std::filesystem;
+  const std::string dir = "/tmp/hf_movie_test";
+  fs::remove_all(dir);
+  const std::string path = dir + "/it's a \"movie\"; touch " + dir + "/pwned.mp4";
+  hf::render::Canvas canvas(64, 48);
+  hf::render::draw_snapshot(canvas, small_geometry(), small_channel(),
+                            fixed_style("side", "viridis"));
+  {
+    hf::render::MovieWriter movie(path, 64, 48, 10);
+    for (int k = 0; k < 3; ++k)
+      movie.add_frame(canvas);
+    movie.close();
+    ASSERT_TRUE(fs::exists(movie.path())) << movie.path();
+    EXPECT_GT(fs::file_size(movie.path()), 100u);
+  }
+  EXPECT_FALSE(fs::exists(dir + "/pwned.mp4"));
+  EXPECT_THROW(hf::render::MovieWriter(dir + "/odd.mp4", 65, 48, 10), hf::InputError);
 }
