@@ -20,7 +20,10 @@ std::string apply_override(toml::table& scene, const std::string& assignment) {
   try {
     parsed = toml::parse("v = " + value, std::string_view(*source));
   } catch (const toml::parse_error&) {
-    parsed = toml::parse("v = \"" + value + "\"", std::string_view(*source));
+    // Not a TOML value: the text itself, as a string (built, not parsed, so
+    // a quote or backslash in it is kept as typed and cannot fail).
+    parsed = toml::table{};
+    parsed.insert("v", value);
   }
   std::vector<std::string> parts;
   std::size_t start = 0;

@@ -54,4 +54,14 @@ TEST(Overrides, SetsNestedAndIndexedKeys) {
   EXPECT_FALSE(error_of([&] { apply_override(t, "novalue"); }).empty());
 }
 
+// A value that is not TOML is taken as the string typed, quotes and all (it
+// was re-parsed inside quotes, and a quote in it made an internal error).
+TEST(Overrides, AValueWithQuotesIsTheStringTyped) {
+  toml::table t = toml::parse("[scene]\nname = \"x\"\n");
+  apply_override(t, R"(scene.name=a"b\c)");
+  EXPECT_EQ(*t["scene"]["name"].value<std::string>(), R"(a"b\c)");
+  apply_override(t, R"(scene.name="a)");
+  EXPECT_EQ(*t["scene"]["name"].value<std::string>(), R"("a)");
+}
+
 } // namespace hf
