@@ -109,6 +109,15 @@ FrameView RunReader::frame(std::size_t index) const {
   f.radius = read_doubles(g.get(), "radius");
   f.id = read_all<std::int64_t>(g.get(), "id", H5T_NATIVE_INT64);
   f.state = read_all<std::uint8_t>(g.get(), "state", H5T_NATIVE_UINT8);
+  // Every array holds one row per grain: a damaged or foreign file must not
+  // make a reader index past one of them.
+  const std::size_t n = f.radius.size();
+  if (f.position.size() != 3 * n || f.velocity.size() != 3 * n ||
+      f.angular_velocity.size() != 3 * n || f.speed.size() != n || f.id.size() != n ||
+      f.state.size() != n)
+    throw InputError(m_path + ": frame " + m_frames[index] +
+                     ": its arrays disagree on the number of grains (radius has " +
+                     std::to_string(n) + ")");
   return f;
 }
 

@@ -167,6 +167,7 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
 
 } // namespace hf
 
+#include "core/Error.hpp"
 #include "io/RunReader.hpp"
 #include "observe/HeapSurfaces.hpp"
 
@@ -225,6 +226,46 @@ TEST(RunFile, FrameFieldsAreTheCoarseGrainingOfTheFrame) {
     }
     EXPECT_NEAR(f->free_surface[b], cs.free_surface[b], 1e-9);
     EXPECT_NEAR(f->interface[b], cs.interface[0][b], 1e-9);
+  }
+}
+
+} // namespace
+} // namespace hf
+
+namespace hf {
+namespace {
+
+// A frame whose arrays disagree on the number of grains (one row short in
+// speed) is refused with one line naming the frame, not read out of bounds.
+TEST(RunFile, AFrameWithArraysOfDifferentLengthsIsRefused) {
+  const std::string dir = "/tmp/hf_run_bad_frame";
+  std::filesystem::remove_all(dir);
+  const auto r =
+      test::heapflow("run " + test::scene_path("ssh_quick") + " --out " + dir +
+                     " --steps 200 --quiet --threads 1 --set output.frames_every_s=0.001");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const hid_t file = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const hid_t frame = H5Gopen2(file, "/frames/000000", H5P_DEFAULT);
+  ASSERT_GE(frame, 0);
+  ASSERT_GE(H5Ldelete(frame, "speed", H5P_DEFAULT), 0);
+  const hsize_t one = 1;
+  const double v = 0;
+  const hid_t space = H5Screate_simple(1, &one, nullptr);
+  const hid_t set =
+      H5Dcreate2(frame, "speed", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v), 0);
+  H5Dclose(set);
+  H5Sclose(space);
+  H5Gclose(frame);
+  H5Fclose(file);
+  RunReader reader(dir);
+  try {
+    (void)reader.frame(0);
+    ADD_FAILURE() << "a frame with a short speed array was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 000000: its arrays disagree"), std::string::npos)
+        << e.what();
   }
 }
 
