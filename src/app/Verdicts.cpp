@@ -35,7 +35,14 @@ struct Line {
   double intercept_ci = 0, slope_ci = 0;
 };
 std::optional<Line> line_with_intervals(const std::vector<double>& x, const std::vector<double>& y,
-                                        std::string& why) {
+                                        std::string& why, std::size_t points = 0) {
+  // Seeds of one point scatter around one abscissa: their line is noise
+  // (it once "held" with mu_i = 4.5 +- 9.8 from 3 seeds of one point).
+  if (points > 0 && points < 3) {
+    why = fmt::format("{} runs of {} point{}, 3 points needed for a line", x.size(), points,
+                      points == 1 ? "" : "s");
+    return std::nullopt;
+  }
   if (x.size() < 3) {
     why = fmt::format("{} run{} with the quantities, 3 needed", x.size(), x.size() == 1 ? "" : "s");
     return std::nullopt;
@@ -50,6 +57,12 @@ std::optional<Line> line_with_intervals(const std::vector<double>& x, const std:
   l.intercept_ci = t * l.fit.intercept_stderr;
   l.slope_ci = t * l.fit.slope_stderr;
   return l;
+}
+
+// How many study points the rows used come from (rows carry "point" in a
+// study); 0 when they do not say (a sweep: every run its own point).
+std::size_t distinct_points(const std::set<std::string>& names) {
+  return names.size();
 }
 
 nlohmann::json growth_claim(const nlohmann::json& runs) {
@@ -97,11 +110,13 @@ nlohmann::json flat_surface_claim(const nlohmann::json& runs, double d) {
 
 nlohmann::json tan_phi_claim(const nlohmann::json& runs, const PaperNumbers& p) {
   std::vector<double> x, y;
+  std::set<std::string> names;
   for (const auto& r : runs) {
     const auto t = num(r, "tan_phi_inf"), h = num(r, "flow_height_m"), w = num(r, "width_m");
     if (t && h && w && *w > 0) {
       x.push_back(*h / *w);
       y.push_back(*t);
+      if (r.contains("point")) names.insert(r["point"].get<std::string>());
     }
   }
   const std::string what = "tan(phi_inf) = mu_i + mu_w h/W with the paper's mu_i, mu_w";
@@ -109,7 +124,7 @@ nlohmann::json tan_phi_claim(const nlohmann::json& runs, const PaperNumbers& p) 
       fmt::format("mu_i = {:.3f} (tan 23.3 deg), mu_w = {:.3f} (tan 33.7 deg)", p.mu_i, p.mu_w);
   const std::string crit = "R^2 >= 0.9, and both of the paper's values inside the 95 % intervals";
   std::string why;
-  const auto l = line_with_intervals(x, y, why);
+  const auto l = line_with_intervals(x, y, why, distinct_points(names));
   if (!l) return claim(what, paper, why, "cannot tell (" + why + ")", crit);
   const LinearFit& f = l->fit;
   const std::string m = fmt::format("mu_i = {:.3f} +- {:.3f}, mu_w = {:.3f} +- {:.3f} (95 %), "
@@ -128,18 +143,20 @@ nlohmann::json tan_phi_claim(const nlohmann::json& runs, const PaperNumbers& p) 
 
 nlohmann::json gamma_claim(const nlohmann::json& runs) {
   std::vector<double> x, y;
+  std::set<std::string> names;
   for (const auto& r : runs) {
     const auto g = num(r, "gamma_per_s"), h = num(r, "flow_height_m");
     if (g && h) {
       x.push_back(*h);
       y.push_back(*g);
+      if (r.contains("point")) names.insert(r["point"].get<std::string>());
     }
   }
   const std::string what = "gamma = 1/tau is proportional to h, no saturation (Fig. 4b)";
   const std::string paper = "gamma linear in h through the origin";
   const std::string crit = "slope's 95 % interval above 0, intercept's containing 0, R^2 >= 0.9";
   std::string why;
-  const auto l = line_with_intervals(x, y, why);
+  const auto l = line_with_intervals(x, y, why, distinct_points(names));
   if (!l) return claim(what, paper, why, "cannot tell (" + why + ")", crit);
   const LinearFit& f = l->fit;
   const std::string m = fmt::format("gamma = ({:.3g} +- {:.2g}) + ({:.3g} +- {:.2g}) h [1/s, h in "

@@ -5,6 +5,7 @@
 #include "app/ReproducePlan.hpp"
 #include "app/Ensemble.hpp"
 #include "app/Summary.hpp"
+#include "app/Verdicts.hpp"
 
 #include <gtest/gtest.h>
 
@@ -96,6 +97,23 @@ TEST(ReproducePlan, KeptResultsAreNotRunAgainAndOnlySweepPointsGiveRows) {
   EXPECT_DOUBLE_EQ(study["rows"][0]["tau_s"].get<double>(), 3.0);
   const auto claims = judge_study(study, 0.008);
   EXPECT_EQ(claims.back()["verdict"].get<std::string>().rfind("cannot tell", 0), 0u);
+}
+
+// Three seeds of one point give no line, whatever their R^2: the fit of
+// tan(phi_inf) against h/W "held" on such rows (mu_i = 4.5 +- 9.8).
+TEST(ReproducePlan, SeedsOfOnePointGiveNoLine) {
+  nlohmann::json rows = nlohmann::json::array();
+  const double h[] = {0.2043, 0.2050, 0.2055}, phi[] = {52.84, 52.55, 52.45};
+  for (int k = 0; k < 3; ++k) {
+    nlohmann::json r = claim_row(analysis(3.0 + 0.1 * k, phi[k], h[k]));
+    r["point"] = "w10_q225";
+    r["width_m"] = 0.04;
+    rows.push_back(r);
+  }
+  const auto claims = judge_claims(rows, 0.008);
+  for (std::size_t k : {2u, 3u})
+    EXPECT_EQ(claims[k]["verdict"], "cannot tell (3 runs of 1 point, 3 points needed for a line)")
+        << claims[k].dump(2);
 }
 
 TEST(ReproducePlan, SittingsAddUpAndASittingIsUpdatedInPlace) {
