@@ -36,6 +36,7 @@ struct Line {
 };
 std::optional<Line> line_with_intervals(const std::vector<double>& x, const std::vector<double>& y,
                                         std::string& why, std::size_t points = 0) {
+  // points: how many study points the rows come from (0: rows that do not say).
   // Seeds of one point scatter around one abscissa: their line is noise
   // (it once "held" with mu_i = 4.5 +- 9.8 from 3 seeds of one point).
   if (points > 0 && points < 3) {
@@ -57,12 +58,6 @@ std::optional<Line> line_with_intervals(const std::vector<double>& x, const std:
   l.intercept_ci = t * l.fit.intercept_stderr;
   l.slope_ci = t * l.fit.slope_stderr;
   return l;
-}
-
-// How many study points the rows used come from (rows carry "point" in a
-// study); 0 when they do not say (a sweep: every run its own point).
-std::size_t distinct_points(const std::set<std::string>& names) {
-  return names.size();
 }
 
 nlohmann::json growth_claim(const nlohmann::json& runs) {
@@ -124,7 +119,7 @@ nlohmann::json tan_phi_claim(const nlohmann::json& runs, const PaperNumbers& p) 
       fmt::format("mu_i = {:.3f} (tan 23.3 deg), mu_w = {:.3f} (tan 33.7 deg)", p.mu_i, p.mu_w);
   const std::string crit = "R^2 >= 0.9, and both of the paper's values inside the 95 % intervals";
   std::string why;
-  const auto l = line_with_intervals(x, y, why, distinct_points(names));
+  const auto l = line_with_intervals(x, y, why, names.size());
   if (!l) return claim(what, paper, why, "cannot tell (" + why + ")", crit);
   const LinearFit& f = l->fit;
   const std::string m = fmt::format("mu_i = {:.3f} +- {:.3f}, mu_w = {:.3f} +- {:.3f} (95 %), "
@@ -156,7 +151,7 @@ nlohmann::json gamma_claim(const nlohmann::json& runs) {
   const std::string paper = "gamma linear in h through the origin";
   const std::string crit = "slope's 95 % interval above 0, intercept's containing 0, R^2 >= 0.9";
   std::string why;
-  const auto l = line_with_intervals(x, y, why, distinct_points(names));
+  const auto l = line_with_intervals(x, y, why, names.size());
   if (!l) return claim(what, paper, why, "cannot tell (" + why + ")", crit);
   const LinearFit& f = l->fit;
   const std::string m = fmt::format("gamma = ({:.3g} +- {:.2g}) + ({:.3g} +- {:.2g}) h [1/s, h in "
