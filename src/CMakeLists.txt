@@ -53,13 +53,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 heapflow_module(io
-  SOURCES io/H5Handle.cpp io/RunWriter.cpp io/Checkpoint.cpp io/RunReader.cpp io/FrameView.cpp
+  SOURCES io/AtomicFile.cpp io/H5Handle.cpp io/RunWriter.cpp io/Checkpoint.cpp io/RunReader.cpp io/FrameView.cpp
   DEPS hf_observe)
 target_include_directories(hf_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hf_io PUBLIC ${HDF5_C_LIBRARIES})
 
 add_library(hf_app STATIC app/RunCommand.cpp app/RunAnalysis.cpp app/Ensemble.cpp app/RunPool.cpp app/ReproducePlan.cpp app/Verdicts.cpp app/EnergyGuard.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
-                          app/Summary.cpp app/Progress.cpp
+                          app/Summary.cpp app/Progress.cpp app/HtmlReport.cpp
                           app/SteerSession.cpp app/SteerScript.cpp)
 target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io hf_analysis CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The commands that draw (render/, VTK) are their own library, so the core

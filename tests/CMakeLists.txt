@@ -45,6 +45,27 @@ add_test(NAME RunFile.ReadableWithH5py
                  /tmp/hf_h5py_run)
 set_tests_properties(RunFile.ReadableWithH5py PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
 
+# run.xdmf read back frame by frame with meshio (python3-meshio from Debian).
+add_test(NAME RunFile.ReadableWithMeshio
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/read_run_meshio.py
+                 $<TARGET_FILE:heapflow> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
+                 /tmp/hf_meshio_run)
+set_tests_properties(RunFile.ReadableWithMeshio PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+
+# The reports open in headless Chromium (Debian's chromium), moved away from
+# their folder: every figure decodes, the tables are there, the screenshot is
+# not blank. The reproduce report is made from the committed study results.
+add_test(NAME Report.DemoOpensInChromium
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/report_in_chromium.py
+                 $<TARGET_FILE:heapflow> demo ${CMAKE_CURRENT_SOURCE_DIR}/scenes/channel_fields.toml
+                 /tmp/hf_report_demo)
+add_test(NAME Report.ReproduceOpensInChromium
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/report_in_chromium.py
+                 $<TARGET_FILE:heapflow> reproduce ${PROJECT_SOURCE_DIR}/docs/reproduction/full
+                 /tmp/hf_report_repro)
+set_tests_properties(Report.DemoOpensInChromium Report.ReproduceOpensInChromium
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+
 # Rendering (render/, VTK through OSMesa): its own main for --update-baselines.
 add_executable(render_tests render/RenderTest.cpp)
 target_link_libraries(render_tests PRIVATE hf_app_render GTest::gtest)

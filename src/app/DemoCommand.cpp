@@ -1,9 +1,12 @@
 #include "app/DemoCommand.hpp"
 
+#include "app/HtmlReport.hpp"
 #include "app/RenderCommand.hpp"
 #include "app/RunAnalysis.hpp"
 #include "app/RunCommand.hpp"
 #include "core/Error.hpp"
+#include "io/AtomicFile.hpp"
+#include "io/RunReader.hpp"
 
 #include <fmt/core.h>
 
@@ -31,6 +34,52 @@ const nlohmann::json& at(const nlohmann::json& j, const char* a, const char* b) 
   static const nlohmann::json none;
   if (!j.contains(a) || !j[a].is_object() || !j[a].contains(b)) return none;
   return j[a][b];
+}
+
+// The page around the table: what ran and how, the scene as it ran, and the
+// figures embedded (the movie is linked beside the page).
+void write_report_page(const std::string& dir, const nlohmann::json& summary,
+                       const std::string& rows, const nlohmann::json& render_report,
+                       const std::string& command) {
+  std::string figures;
+  // A run without frames renders nothing: render_report is then null.
+  const auto files = render_report.is_object()
+                         ? render_report.value("files", nlohmann::json::array())
+                         : nlohmann::json::array();
+  for (const auto& f : files) {
+    const fs::path p = f["path"].get<std::string>();
+    const std::string rel = html_escape(fs::relative(p, dir).string());
+    if (p.extension() == ".png")
+      figures += html_figure(p.string(), fs::relative(p, dir).string());
+    else
+      figures += fmt::format("<p>Movie (beside this page): <a href=\"{0}\">{0}</a></p>\n"
+                             "<video src=\"{0}\" width=\"640\" controls></video>\n",
+                             rel);
+  }
+  std::string scene_text;
+  try {
+    scene_text = RunReader(dir).scene_text();
+  } catch (const std::exception&) {
+    scene_text = "(run.h5 unreadable)";
+  }
+  const std::string scene = summary.value("scene", std::string("?"));
+  const std::string html =
+      html_page_start("heapflow: " + scene) +
+      fmt::format("<h1>Super Stable Heap growth: {}</h1>\n"
+                  "<p>{} particles, {} steps ({:.2f} s simulated) in {:.0f} s on {} threads "
+                  "({:.3g} particle-steps/s). Made by <code>{}</code>; numbers in "
+                  "<code>analysis.json</code> and <code>summary.json</code> beside this page."
+                  "</p>\n<table><tr><th>quantity</th><th>measured</th><th>how</th></tr>\n{}"
+                  "</table>\n<h2>Figures</h2>\n{}<h2>The scene as it ran</h2>\n"
+                  "<p><code>{}</code></p>\n<pre>{}</pre>\n",
+                  html_escape(scene), summary.value("particles", 0), summary.value("steps", 0),
+                  summary.value("simulated_time_s", 0.0), summary.value("wall_seconds", 0.0),
+                  summary.value("threads", 0), summary.value("particle_steps_per_second", 0.0),
+                  html_escape(command), rows, figures,
+                  html_escape(summary.value("scene_file", std::string())),
+                  html_escape(scene_text)) +
+      html_page_end();
+  write_file_atomically((fs::path(dir) / "report.html").string(), html, "the report");
 }
 
 } // namespace
@@ -66,18 +115,26 @@ template <class Row> void ensemble_rows(Row& row, const std::string& scene) {
   row("h over seeds", spread("flow_height_m", "{:.1f}", 1e3, " mm"), where);
 }
 
-void write_report(const std::string& dir, const nlohmann::json& render_report) {
-  const auto summary = read_json(fs::path(dir) / "summary.json");
-  const auto a = read_json(fs::path(dir) / "analysis.json");
-  std::string rows;
-  auto row = [&](const std::string& what, const std::string& value, const std::string& note) {
-    rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", what, value, note);
-  };
+// The growth fit's rows. A fit is reported only when it resolves the law:
+// converged, R^2 >= 0.9, and enough samples (16) for the block bootstrap's
+// error bar; otherwise its numbers (a tau of a few samples with an error of
+// 1e27 s) would be noise dressed as a result.
+template <class Row> void growth_rows(Row& row, const nlohmann::json& a, const std::string& scene) {
   const auto& g = a.contains("growth") ? a["growth"] : nlohmann::json();
   const auto& boot = g.contains("bootstrap") ? g["bootstrap"] : nlohmann::json();
   const std::string method = g.value("series", std::string("heap_area_m2")) == "heap_area_cg_m2"
                                  ? "A_t from the coarse-grained fields"
                                  : "A_t from the static-grain count";
+  const bool resolved =
+      g.value("converged", false) && g.value("r2", 0.0) >= 0.9 && boot.contains("tau_stderr_s");
+  if (!resolved) {
+    row("tau (growth time)", "not resolved",
+        fmt::format("the fit of A_t = A_inf (1 - exp(-(t - t0)/tau)) ({}) has R&sup2; = {} over {} "
+                    "samples; a result needs R&sup2; &ge; 0.9 and 16 samples for its error bar. "
+                    "The run is too short, or its heap did not grow.",
+                    method, num(at(a, "growth", "r2"), "{:.3f}"), g.value("samples", 0)));
+    return;
+  }
   row("tau (growth time)",
       num(at(a, "growth", "tau_s"), "{:.3f}") + " &plusmn; " +
           num(at(g, "bootstrap", "tau_stderr_s"), "{:.3f}") + " s",
@@ -88,7 +145,7 @@ void write_report(const std::string& dir, const nlohmann::json& render_report) {
           "own error, " +
           num(at(a, "growth", "tau_fit_stderr_s"), "{:.3f}") +
           " s, assumes independent samples and is no error bar. This tau is one sample.");
-  ensemble_rows(row, summary.value("scene", std::string()));
+  ensemble_rows(row, scene);
   row("A_inf",
       num(at(a, "growth", "a_inf_m2"), "{:.1f}", 1e4) + " &plusmn; " +
           num(at(g, "bootstrap", "a_inf_stderr_m2"), "{:.1f}", 1e4) + " cm&sup2;",
@@ -107,6 +164,17 @@ void write_report(const std::string& dir, const nlohmann::json& render_report) {
   row("gamma = 1/tau", num(at(a, "growth", "gamma_per_s"), "{:.3f}") + " 1/s", "");
   row("Gamma = L&sup2;/(2 tau)",
       num(at(a, "growth", "big_gamma_m2_per_s"), "{:.4g}") + " m&sup2;/s", "");
+}
+
+void write_report(const std::string& dir, const nlohmann::json& render_report,
+                  const std::string& command) {
+  const auto summary = read_json(fs::path(dir) / "summary.json");
+  const auto a = read_json(fs::path(dir) / "analysis.json");
+  std::string rows;
+  auto row = [&](const std::string& what, const std::string& value, const std::string& note) {
+    rows += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", what, value, note);
+  };
+  growth_rows(row, a, summary.value("scene", std::string()));
   const auto steady_row = [&](const char* what, const char* key, const char* spec, double scale,
                               const char* unit) {
     const std::string se = std::string(key) + "_bootstrap_stderr";
@@ -145,45 +213,7 @@ void write_report(const std::string& dir, const nlohmann::json& render_report) {
             num(f.contains("peak_over_p99") ? f["peak_over_p99"] : nlohmann::json(), "{:.2f}") +
             (shown ? "; line fit " + num(f["v_line_fit_m_per_s"], "{:.3f}") + " m/s" : ""));
   }
-  std::string images;
-  for (const auto& f : render_report.value("files", nlohmann::json::array())) {
-    const fs::path p = f["path"].get<std::string>();
-    const std::string rel = fs::relative(p, dir).string();
-    if (p.extension() == ".png")
-      images += fmt::format(
-          "<figure><img src=\"{0}\" width=\"640\"><figcaption>{0}</figcaption></figure>\n", rel);
-    else
-      images += fmt::format("<p>Movie: <a href=\"{0}\">{0}</a></p>\n<video src=\"{0}\" "
-                            "width=\"640\" controls></video>\n",
-                            rel);
-  }
-  const std::string html = fmt::format(
-      R"(<!DOCTYPE html>
-<html><head><meta charset="utf-8"><title>heapflow: {scene}</title>
-<style>body{{font-family:sans-serif;max-width:1400px;margin:2em}} td{{padding:2px 10px}}
-table{{border-collapse:collapse}} tr:nth-child(even){{background:#f3f3f3}} figure{{display:inline-block}}</style>
-</head><body>
-<h1>Super Stable Heap growth: {scene}</h1>
-<p>{particles} particles, {steps} steps ({sim:.2f} s simulated) in {wall:.0f} s on {threads} threads
-({rate:.3g} particle-steps/s). Scene: <code>{file}</code>. Numbers: <code>analysis.json</code>, <code>summary.json</code>.</p>
-<table><tr><th>quantity</th><th>measured</th><th>how</th></tr>
-{rows}</table>
-<h2>Figures</h2>
-{images}
-</body></html>
-)",
-      fmt::arg("scene", summary.value("scene", std::string("?"))),
-      fmt::arg("particles", summary.value("particles", 0)),
-      fmt::arg("steps", summary.value("steps", 0)),
-      fmt::arg("sim", summary.value("simulated_time_s", 0.0)),
-      fmt::arg("wall", summary.value("wall_seconds", 0.0)),
-      fmt::arg("threads", summary.value("threads", 0)),
-      fmt::arg("rate", summary.value("particle_steps_per_second", 0.0)),
-      fmt::arg("file", summary.value("scene_file", std::string())), fmt::arg("rows", rows),
-      fmt::arg("images", images));
-  const fs::path tmp = fs::path(dir) / "report.html.tmp";
-  std::ofstream(tmp) << html;
-  fs::rename(tmp, fs::path(dir) / "report.html");
+  write_report_page(dir, summary, rows, render_report, command);
 }
 
 nlohmann::json run_demo(const DemoOptions& o) {
@@ -206,7 +236,7 @@ nlohmann::json run_demo(const DemoOptions& o) {
   r.analysis = &a;
   if (o.movie) r.movie = o.out + "/figures/movie.mp4";
   const auto rendered = render_run(r);
-  write_report(o.out, rendered);
+  write_report(o.out, rendered, o.command);
   nlohmann::json j;
   j["analysis"] = a.json;
   j["render"] = rendered;

@@ -20,6 +20,7 @@ struct ReproduceOptions {
   std::string doc;               // a Markdown page to write (docs/reproduction.md); empty: none
   int jobs = 0;                  // runs at a time; 0: one per core
   bool only_report = false;      // no runs: the verdicts and figures from the results
+  std::string command;           // the command line, for the report
 };
 
 nlohmann::json run_reproduce(const ReproduceOptions& options);

@@ -4,6 +4,7 @@
 #include "app/Summary.hpp"
 #include "app/Verdicts.hpp"
 #include "core/Error.hpp"
+#include "io/AtomicFile.hpp"
 #include "io/RunReader.hpp"
 
 #include <fmt/core.h>
@@ -120,8 +121,7 @@ void write_growth_series(const std::string& run_dir, const std::string& csv) {
       out << fmt::format("{:.4f},{:.6g}\n", cg.t[k], cg.value[k]);
       next = cg.t[k] + 0.05;
     }
-  std::ofstream(csv + ".tmp") << out.str();
-  fs::rename(csv + ".tmp", csv);
+  write_file_atomically(csv, out.str(), "the A_t series");
 }
 
 } // namespace

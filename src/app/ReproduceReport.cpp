@@ -3,6 +3,7 @@
 #include "analysis/GrowthFit.hpp"
 #include "analysis/LinearFit.hpp"
 #include "app/Summary.hpp"
+#include "io/AtomicFile.hpp"
 #include "render/Canvas.hpp"
 #include "render/StudyFigures.hpp"
 
@@ -130,8 +131,7 @@ void write_points_csv(const nlohmann::json& study, const std::string& results) {
     }
     csv << "\n";
   }
-  std::ofstream(results + "/points.csv.tmp") << csv.str();
-  fs::rename(results + "/points.csv.tmp", results + "/points.csv");
+  write_file_atomically(results + "/points.csv", csv.str(), "the study's points");
 }
 
 } // namespace
@@ -164,7 +164,7 @@ void write_reproduce_outputs(const ReproPlan& plan, const nlohmann::json& study,
   write_points_csv(study, results);
   study_figures(study, results, d);
   growth_figure(plan, results, d);
-  write_reproduce_html(plan, claims, study, results, o.out + "/report.html");
+  write_reproduce_html(plan, claims, study, results, o.command, o.out + "/report.html");
   if (!o.doc.empty()) write_reproduce_markdown(plan, claims, study, results, o.doc);
 }
 

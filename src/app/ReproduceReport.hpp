@@ -18,7 +18,7 @@ void write_reproduce_outputs(const ReproPlan& plan, const nlohmann::json& study,
 // OUT/report.html and the Markdown page (app/ReproduceDoc.cpp).
 void write_reproduce_html(const ReproPlan& plan, const nlohmann::json& claims,
                           const nlohmann::json& study, const std::string& results,
-                          const std::string& html);
+                          const std::string& command, const std::string& html);
 void write_reproduce_markdown(const ReproPlan& plan, const nlohmann::json& claims,
                               const nlohmann::json& study, const std::string& results,
                               const std::string& md);

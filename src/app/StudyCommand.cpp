@@ -4,6 +4,7 @@
 #include "app/RunAnalysis.hpp"
 #include "app/RunCommand.hpp"
 #include "app/Summary.hpp"
+#include "io/AtomicFile.hpp"
 #include "render/Chart.hpp"
 
 #include <fmt/core.h>
@@ -259,7 +260,7 @@ nlohmann::json run_accuracy_study(const StudyOptions& o) {
   md += fmt::format("\n![error against wall time]({})\n",
                     doc.parent_path().empty() ? png : fs::path(png).filename().string());
   fs::create_directories(doc.parent_path().empty() ? fs::path(".") : doc.parent_path());
-  std::ofstream(o.doc) << md;
+  write_file_atomically(o.doc, md, "the accuracy page");
   write_json_atomically(o.out + "/accuracy.json", result);
   return result;
 }

@@ -1,12 +1,12 @@
 #include "app/SweepCommand.hpp"
 
-#include "app/Verdicts.hpp"
-
 #include "analysis/LinearFit.hpp"
 #include "app/RunAnalysis.hpp"
 #include "app/RunCommand.hpp"
 #include "app/Summary.hpp"
+#include "app/Verdicts.hpp"
 #include "core/Error.hpp"
+#include "io/AtomicFile.hpp"
 #include "io/RunReader.hpp"
 #include "render/Figures.hpp"
 #include "scene/SceneSpec.hpp"
@@ -301,8 +301,7 @@ nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<Swee
           << "," << cell(r, "gamma_per_s") << "," << cell(r, "growth_r2") << ","
           << r["dir"].get<std::string>() << "\n";
     }
-    std::ofstream(out_dir + "/sweep.csv.tmp") << csv.str();
-    fs::rename(out_dir + "/sweep.csv.tmp", out_dir + "/sweep.csv");
+    write_file_atomically(out_dir + "/sweep.csv", csv.str(), "the sweep table");
   }
   std::vector<render::RunPoint> pts;
   for (const auto& r : rows)

@@ -16,6 +16,26 @@
 
 #include <cstdio>
 #include <iostream>
+#include <string>
+
+namespace {
+// The command as typed, for the reports: "heapflow" and the arguments, each
+// in single quotes when the shell would split or expand it.
+std::string command_line(int argc, char** argv) {
+  std::string out = "heapflow";
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    const bool plain =
+        !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMN"
+                                          "OPQRSTUVWXYZ0123456789-_=./,:+@%") == std::string::npos;
+    std::string quoted = "'";
+    for (char c : a)
+      quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += " " + (plain ? a : quoted + "'");
+  }
+  return out;
+}
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"heapflow: DEM workbench for granular flows (Super Stable Heap study)"};
@@ -166,6 +186,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
 
   CLI11_PARSE(app, argc, argv);
+  demo.command = repro.command = command_line(argc, argv);
   try {
     if (*run_cmd) {
       run.progress = !quiet;

@@ -1,16 +1,13 @@
 #include "io/Checkpoint.hpp"
 
+#include "io/AtomicFile.hpp"
+
 #include "core/BinaryIO.hpp"
 #include "core/Error.hpp"
 #include "core/Sha256.hpp"
 
 #include <fmt/core.h>
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -109,33 +106,8 @@ std::string checkpoint_bytes(const CheckpointHeader& header, const Simulation& s
 }
 
 void write_checkpoint_bytes(const std::string& dir, const std::string& bytes) {
-  // Temporary file, every byte checked, fsync, then rename: a full disk or a
-  // crash leaves the last good checkpoint in place.
-  const std::string path = checkpoint_path(dir), tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw RunError(fmt::format("{}: cannot write the checkpoint: {}", tmp, std::strerror(errno)));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      std::filesystem::remove(tmp);
-      throw RunError(fmt::format("{}: cannot write the checkpoint ({} of {} bytes): {}", tmp, done,
-                                 bytes.size(), std::strerror(err)));
-    }
-    done += std::size_t(n);
-  }
-  const bool synced = ::fsync(fd) == 0;
-  const int err = errno;
-  ::close(fd);
-  if (!synced) {
-    std::filesystem::remove(tmp);
-    throw RunError(fmt::format("{}: cannot write the checkpoint: {}", tmp, std::strerror(err)));
-  }
-  std::filesystem::rename(tmp, path);
+  // A full disk or a crash leaves the last good checkpoint in place.
+  write_file_atomically(checkpoint_path(dir), bytes, "the checkpoint");
 }
 
 CheckpointHeader read_checkpoint_header(const std::string& dir) {

@@ -41,6 +41,12 @@ void write_fixed(hid_t parent, const std::string& name, hid_t type, const T* dat
 } // namespace
 
 void quiet_errors() {
+  // No atexit clean-up either: after a failed write (a full disk) a file's
+  // dirty metadata can never be flushed, and HDF5's clean-up at exit then
+  // loops ("infinite loop closing library") and crashes. The handles close
+  // every good file explicitly; the operating system closes a broken one.
+  // Must precede the library's initialisation, so it is the first call here.
+  H5dont_atexit();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
@@ -57,8 +63,27 @@ std::string last_error() {
   return innermost;
 }
 
+namespace {
+// HDF5's file driver reports a failed write over several lines, with a time,
+// a buffer address and byte counts ("file write failed: time = ...,
+// filename = ..., errno = 27, error message = 'File too large', ..."): keep
+// the head and the system's message, on one line.
+std::string one_line_reason(std::string why) {
+  const std::string key = "error message = '";
+  const std::size_t at = why.find(key), head = why.find(':');
+  if (at != std::string::npos) {
+    const std::size_t end = why.find('\'', at + key.size());
+    why = (head < at ? why.substr(0, head) + ": " : std::string()) +
+          why.substr(at + key.size(), end - at - key.size());
+  }
+  for (char& c : why)
+    if (c == '\n' || c == '\r') c = ' ';
+  return why;
+}
+} // namespace
+
 void fail(const std::string& what) {
-  const std::string why = last_error();
+  const std::string why = one_line_reason(last_error());
   H5Eclear2(H5E_DEFAULT);
   throw RunError("HDF5: cannot " + what + (why.empty() ? "" : " (" + why + ")"));
 }
@@ -78,6 +103,9 @@ void write_doubles(hid_t parent, const std::string& name, const std::vector<doub
 }
 void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data) {
   write_fixed(parent, name, H5T_NATIVE_INT64, data.data(), {data.size()});
+}
+void write_int32(hid_t parent, const std::string& name, const std::vector<std::int32_t>& data) {
+  write_fixed(parent, name, H5T_NATIVE_INT32, data.data(), {data.size()});
 }
 void write_uint8(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& data) {
   write_fixed(parent, name, H5T_NATIVE_UINT8, data.data(), {data.size()});

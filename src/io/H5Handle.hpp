@@ -60,6 +60,7 @@ Handle open_group(hid_t parent, const std::string& name);
 void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data,
                    const std::vector<hsize_t>& dims);
 void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data);
+void write_int32(hid_t parent, const std::string& name, const std::vector<std::int32_t>& data);
 void write_uint8(hid_t parent, const std::string& name, const std::vector<std::uint8_t>& data);
 void write_string(hid_t parent, const std::string& name, const std::string& text);
 void write_attribute(hid_t object, const std::string& name, double value);

@@ -3,6 +3,7 @@
 #include "io/FrameView.hpp"
 
 #include "core/BinaryIO.hpp"
+#include "io/AtomicFile.hpp"
 
 #include <fmt/core.h>
 
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 
 namespace hf {
 namespace {
@@ -28,6 +30,13 @@ GridPlace grid_place(const std::string& name) {
 
 std::string frame_name(std::size_t n) {
   return fmt::format("{:06d}", n);
+}
+
+// frames/NNNNNN/vertex: 0 .. n-1, the XDMF topology's one-node elements.
+void write_vertex_list(hid_t frame, std::size_t n) {
+  std::vector<std::int32_t> v(n);
+  std::iota(v.begin(), v.end(), 0);
+  h5::write_int32(frame, "vertex", v);
 }
 
 // Metadata stays in memory until a flush: with evictions off nothing but a
@@ -109,6 +118,13 @@ void RunWriter::read_state(std::istream& in) {
 void RunWriter::reconcile() {
   // Frames written after the checkpoint go; the run writes them again.
   h5::Handle frames = h5::open_group(m_file.get(), "frames");
+  // A file begun by a version without vertex lists gets them now, so the
+  // index stays readable.
+  for (std::size_t k = 0; k < m_frames.size(); ++k) {
+    h5::Handle g = h5::open_group(frames.get(), frame_name(k));
+    if (H5Lexists(g.get(), "vertex", H5P_DEFAULT) <= 0)
+      write_vertex_list(g.get(), m_frames[k].count);
+  }
   for (std::size_t k = m_frames.size();; ++k) {
     const std::string name = frame_name(k);
     if (H5Lexists(frames.get(), name.c_str(), H5P_DEFAULT) <= 0) break;
@@ -172,6 +188,7 @@ void RunWriter::write_frame(const Simulation& sim) {
   h5::write_doubles(g.get(), "radius", f.radius, {n});
   h5::write_int64(g.get(), "id", f.id);
   h5::write_uint8(g.get(), "state", f.state);
+  write_vertex_list(g.get(), n);
   if (m_p.fields) write_fields(g.get(), field_snapshot(sim, *m_p.fields));
   m_frames.push_back({sim.time(), n});
   m_last_frame_step = sim.step_count();
@@ -231,49 +248,57 @@ void RunWriter::write_series() {
 }
 
 void RunWriter::flush() {
-  h5::check(H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL), "flush run.h5");
+  h5::check(H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL), ("flush " + m_p.dir + "/run.h5").c_str());
   write_xdmf();
 }
 
+// XDMF 3 (xdmf.org, "XDMF Model and Format"), with the attribute spellings
+// both of ParaView's XDMF readers and meshio accept (TopologyType,
+// GeometryType, NumberType). Each frame is a Polyvertex topology of one-node
+// elements listed in frames/NNNNNN/vertex: without that list ParaView's
+// default reader (Xdmf3ReaderS) makes no cells, and its default Surface view
+// shows nothing. Position is also an attribute, since meshio's time-series
+// reader takes the points of the first frame only.
+std::string RunWriter::xdmf_frame(std::size_t k) const {
+  const std::string f = "run.h5:/frames/" + frame_name(k) + "/";
+  const std::size_t n = m_frames[k].count;
+  const auto item = [&](const char* set, const char* dims, const char* type, int precision) {
+    return fmt::format("<DataItem Dimensions=\"{}{}\" NumberType=\"{}\" Precision=\"{}\" "
+                       "Format=\"HDF\">{}{}</DataItem>",
+                       n, dims, type, precision, f, set);
+  };
+  std::string out = fmt::format("   <Grid Name=\"frame_{}\" GridType=\"Uniform\">\n"
+                                "    <Time Value=\"{:.17g}\"/>\n"
+                                "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
+                                "NodesPerElement=\"1\">{}</Topology>\n"
+                                "    <Geometry GeometryType=\"XYZ\">{}</Geometry>\n",
+                                frame_name(k), m_frames[k].time, n, item("vertex", "", "Int", 4),
+                                item("position", " 3", "Float", 8));
+  const auto attribute = [&](const char* name, const char* kind, const char* dims, const char* type,
+                             int precision) {
+    out += fmt::format("    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}"
+                       "</Attribute>\n",
+                       name, kind, item(name, dims, type, precision));
+  };
+  attribute("position", "Vector", " 3", "Float", 8);
+  attribute("velocity", "Vector", " 3", "Float", 8);
+  attribute("angular_velocity", "Vector", " 3", "Float", 8);
+  attribute("speed", "Scalar", "", "Float", 8);
+  attribute("radius", "Scalar", "", "Float", 8);
+  attribute("state", "Scalar", "", "UChar", 1);
+  attribute("id", "Scalar", "", "Int", 8);
+  return out + "   </Grid>\n";
+}
+
 void RunWriter::write_xdmf() const {
-  const std::string path = m_p.dir + "/run.xdmf", tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-           "<Xdmf Version=\"2.0\">\n <Domain>\n"
-           "  <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (std::size_t k = 0; k < m_frames.size(); ++k) {
-      const std::string f = "run.h5:/frames/" + frame_name(k) + "/";
-      const std::size_t n = m_frames[k].count;
-      auto item = [&](const char* set, const char* dims, const char* type, int precision) {
-        return fmt::format("<DataItem Dimensions=\"{} {}\" NumberType=\"{}\" Precision=\"{}\" "
-                           "Format=\"HDF\">{}{}</DataItem>",
-                           n, dims, type, precision, f, set);
-      };
-      out << fmt::format("   <Grid Name=\"frame_{}\" GridType=\"Uniform\">\n", frame_name(k));
-      out << fmt::format("    <Time Value=\"{:.17g}\"/>\n", m_frames[k].time);
-      out << fmt::format("    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" "
-                         "NodesPerElement=\"1\"/>\n",
-                         n);
-      out << "    <Geometry GeometryType=\"XYZ\">" << item("position", "3", "Float", 8)
-          << "</Geometry>\n";
-      auto attribute = [&](const char* name, const char* kind, const char* set, const char* dims,
-                           const char* type, int precision) {
-        out << fmt::format("    <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">", name,
-                           kind)
-            << item(set, dims, type, precision) << "</Attribute>\n";
-      };
-      attribute("velocity", "Vector", "velocity", "3", "Float", 8);
-      attribute("angular_velocity", "Vector", "angular_velocity", "3", "Float", 8);
-      attribute("speed", "Scalar", "speed", "1", "Float", 8);
-      attribute("radius", "Scalar", "radius", "1", "Float", 8);
-      attribute("state", "Scalar", "state", "1", "UChar", 1);
-      attribute("id", "Scalar", "id", "1", "Int", 8);
-      out << "   </Grid>\n";
-    }
-    out << "  </Grid>\n </Domain>\n</Xdmf>\n";
-  }
-  std::filesystem::rename(tmp, path);
+  std::string out = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+                    "  <Grid Name=\"frames\" GridType=\"Collection\" "
+                    "CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < m_frames.size(); ++k)
+    out += xdmf_frame(k);
+  out += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  // Rewritten at every flush and made again from run.h5's frames: no fsync.
+  write_file_atomically(m_p.dir + "/run.xdmf", out, "the XDMF index", false);
 }
 
 } // namespace hf

@@ -55,6 +55,7 @@ private:
   void write_fields(hid_t frame, const FieldSnapshot& f);
   void write_series();
   void write_xdmf() const;
+  std::string xdmf_frame(std::size_t k) const;
   void flush();
   // After a resume: drop frames and series rows written after the checkpoint.
   void reconcile();

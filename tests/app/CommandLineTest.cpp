@@ -38,7 +38,8 @@ TEST(CommandLine, InfoJsonGivesCollisionTime) {
   const auto r = test::heapflow("info --json " + test::scene_path("binary_collision"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  // docs/references.md: t_c = pi / sqrt(omega_0^2 - eta^2) = 2.6475e-5 s for this pair (k_n = 1e4, e = 0.4, d = 1 mm).
+  // docs/references.md: t_c = pi / sqrt(omega_0^2 - eta^2) = 2.6475e-5 s for this pair (k_n = 1e4,
+  // e = 0.4, d = 1 mm).
   EXPECT_NEAR(j["t_c_s"].get<double>(), 2.6475e-5, 1e-9);
   EXPECT_NEAR(j["dt_s"].get<double>(), j["t_c_s"].get<double>() / 1000, 1e-15);
   EXPECT_EQ(j["history_doubles_per_contact"].get<int>(), 0);

@@ -1,10 +1,12 @@
 // DIR/run.h5 and DIR/run.xdmf: the layout of docs/data-format.md, the XDMF
 // index matching the frames, and a file that survives SIGKILL.
+#include "io/Checkpoint.hpp"
 #include "support/TestSupport.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -68,13 +70,15 @@ std::size_t xdmf_frames(const std::string& xdmf) {
 void expect_xdmf_matches(const std::string& dir, hid_t file) {
   const std::string xdmf = test::slurp(dir + "/run.xdmf");
   const auto items = xdmf_items(xdmf);
-  EXPECT_EQ(items.size(), 7 * xdmf_frames(xdmf)); // geometry + 6 attributes per frame
+  // Per frame: the topology's cell list, the geometry and 7 attributes.
+  EXPECT_EQ(items.size(), 9 * xdmf_frames(xdmf));
   for (const auto& it : items) {
     const auto d = dims_of(file, it.path);
     ASSERT_FALSE(d.empty()) << it.path << " is not in run.h5";
     std::istringstream want(it.dims);
-    hsize_t n = 0, c = 0;
-    want >> n >> c;
+    hsize_t n = 0, c = 1; // "N" (one column) or "N C"
+    want >> n;
+    if (!(want >> c)) c = 1;
     EXPECT_EQ(d[0], n) << it.path;
     EXPECT_EQ(d.size() == 2 ? d[1] : 1, c) << it.path;
   }
@@ -162,6 +166,44 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
     EXPECT_LE(frames, indexed + 1);
     expect_xdmf_matches(dir, file);
     H5Fclose(file);
+  }
+}
+
+// A full disk, as a file-size limit: prlimit --fsize, with SIGXFSZ ignored so
+// that a write past the limit fails with EFBIG, as one on a full disk fails
+// with ENOSPC. Two limits: one the first checkpoints fit under and a later
+// one does not (no frames, so run.h5 stays small), and one run.h5 outgrows
+// (frames every 0.01 s). Either way the run stops with exit 3 and one line
+// naming the file and the system's reason, and what it leaves reads as of
+// its last good write: run.h5 opens and its index matches it, and the
+// checkpoint left is whole (its SHA-256 checks), with no temporary file.
+TEST(RunFile, AFullDiskStopsTheRunWithOneLineAndLeavesWhatWasWrittenReadable) {
+  struct Case {
+    const char* limit;
+    const char* frames_every_s;
+    const char* failing_file;
+  };
+  for (const Case& c :
+       {Case{"900000", "0", "checkpoint.bin.tmp"}, Case{"4000000", "0.01", "run.h5"}}) {
+    const std::string dir = std::string("/tmp/hf_disk_full_") + c.limit;
+    std::filesystem::remove_all(dir);
+    const auto r = test::command(std::string("trap '' XFSZ; exec prlimit --fsize=") + c.limit +
+                                 " " HEAPFLOW_BINARY " run " + test::scene_path("ssh_quick") +
+                                 " --quiet --threads 1 --out " + dir +
+                                 " --set time.duration=0.5 --set output.checkpoint_every_s=0.05 "
+                                 "--set output.frames_every_s=" +
+                                 c.frames_every_s);
+    EXPECT_EQ(r.exit_code, 3) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.failing_file), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+    const hid_t file = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file, 0) << "run.h5 does not open after the disk filled";
+    expect_xdmf_matches(dir, file);
+    H5Fclose(file);
+    ASSERT_TRUE(std::filesystem::exists(dir + "/checkpoint.bin")) << "no checkpoint was kept";
+    EXPECT_NO_THROW(read_checkpoint_header(dir));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/checkpoint.bin.tmp"));
   }
 }
 
