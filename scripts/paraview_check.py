@@ -1,6 +1,7 @@
 """Run by scripts/paraview-check under ParaView's pvpython: what each XDMF
 reader of ParaView makes of a heapflow run, and two renders of its last frame.
 Usage: pvpython paraview_check.py RUN_DIR"""
+import os
 import sys
 
 from paraview.simple import (XDMFReader, Xdmf3ReaderS, Xdmf3ReaderT, OpenDataFile, ColorBy,
@@ -30,6 +31,15 @@ for name, make in [("XDMFReader (Xdmf 2)", lambda: XDMFReader(FileNames=[xdmf]))
         describe(name, make())
     except Exception as e:  # a reader that refuses the file is a result too
         print(f"{name}: failed: {e}")
+
+fields = run + "/fields.xdmf"
+if os.path.exists(fields):  # a scene with [observe.fields]
+    for name, make in [("fields.xdmf, XDMFReader (Xdmf 2)", lambda: XDMFReader(FileNames=[fields])),
+                       ("fields.xdmf, Xdmf3ReaderS", lambda: Xdmf3ReaderS(FileName=[fields]))]:
+        try:
+            describe(name, make())
+        except Exception as e:
+            print(f"{name}: failed: {e}")
 
 reader = OpenDataFile(xdmf)
 print(f"OpenDataFile picks {reader.GetXMLName()}")

@@ -51,6 +51,12 @@ add_test(NAME RunFile.ReadableWithMeshio
                  $<TARGET_FILE:heapflow> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
                  /tmp/hf_meshio_run)
 set_tests_properties(RunFile.ReadableWithMeshio PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+# fields.xdmf (the coarse-grained fields' index) against run.h5.
+add_test(NAME RunFile.FieldsIndexMatches
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/read_fields_xdmf.py
+                 $<TARGET_FILE:heapflow> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/channel_fields.toml
+                 /tmp/hf_fields_xdmf)
+set_tests_properties(RunFile.FieldsIndexMatches PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
 
 # The reports open in headless Chromium (Debian's chromium), moved away from
 # their folder: every figure decodes, the tables are there, the screenshot is

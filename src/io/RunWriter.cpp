@@ -32,6 +32,21 @@ std::string frame_name(std::size_t n) {
   return fmt::format("{:06d}", n);
 }
 
+// /fields_grid/points: the nodes of the coarse-grained fields' grid as xyz
+// rows in the fields' order (columns contiguous), in the channel's mid-plane
+// y = W/2, where fields.xdmf places them. Written once: the grid is fixed.
+void write_field_grid(hid_t file, const FieldParams& p) {
+  if (H5Lexists(file, "fields_grid", H5P_DEFAULT) > 0) return;
+  const CgGrid g = snapshot_grid(p);
+  std::vector<double> xyz;
+  xyz.reserve(g.nx * g.nz * 3);
+  for (std::size_t b = 0; b < g.nx; ++b)
+    for (std::size_t k = 0; k < g.nz; ++k)
+      xyz.insert(xyz.end(), {g.x(b), 0.5 * p.width, g.z(k)});
+  h5::Handle grid = h5::create_group(file, "fields_grid");
+  h5::write_doubles(grid.get(), "points", xyz, {g.nx * g.nz, 3});
+}
+
 // frames/NNNNNN/vertex: 0 .. n-1, the XDMF topology's one-node elements.
 void write_vertex_list(hid_t frame, std::size_t n) {
   std::vector<std::int32_t> v(n);
@@ -89,6 +104,7 @@ RunWriter::RunWriter(const RunWriterParams& p, const SeriesStore& series, bool r
   h5::create_group(m_file.get(), "series");
   h5::create_group(m_file.get(), "spacetime");
   h5::create_group(m_file.get(), "profiles");
+  if (p.fields) write_field_grid(m_file.get(), *p.fields);
   flush();
 }
 
@@ -148,6 +164,7 @@ void RunWriter::reconcile() {
     m_grid_sets.emplace(name, GridSets{h5::AppendableDoubles::open(g.get(), "t", keep),
                                        h5::AppendableDoubles::open(g.get(), at.rows, keep)});
   }
+  if (m_p.fields) write_field_grid(m_file.get(), *m_p.fields);
   // Rows the file lacks (written to the store after the last flush) follow now.
   write_series();
   flush();
@@ -299,6 +316,37 @@ void RunWriter::write_xdmf() const {
   out += "  </Grid>\n </Domain>\n</Xdmf>\n";
   // Rewritten at every flush and made again from run.h5's frames: no fsync.
   write_file_atomically(m_p.dir + "/run.xdmf", out, "the XDMF index", false);
+  if (m_p.fields) write_fields_xdmf();
+}
+
+// DIR/fields.xdmf: the coarse-grained fields of every frame as a structured
+// grid (3DSMesh, BX x 1 x BZ nodes, z fastest as stored) at y = W/2, with
+// packing_fraction and speed as node attributes. A file of its own: meshio's
+// time-series reader takes the last temporal collection of a file, and
+// ParaView shows the grains and the fields as two sources.
+void RunWriter::write_fields_xdmf() const {
+  const CgGrid g = snapshot_grid(*m_p.fields);
+  const std::size_t nodes = g.nx * g.nz;
+  std::string out = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+                    "  <Grid Name=\"fields\" GridType=\"Collection\" "
+                    "CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < m_frames.size(); ++k) {
+    const std::string f = "run.h5:/frames/" + frame_name(k) + "/fields/";
+    out += fmt::format(
+        "   <Grid Name=\"fields_{}\" GridType=\"Uniform\">\n    <Time Value=\"{:.17g}\"/>\n"
+        "    <Topology TopologyType=\"3DSMesh\" Dimensions=\"{} 1 {}\"/>\n"
+        "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"{} 3\" NumberType=\"Float\" "
+        "Precision=\"8\" Format=\"HDF\">run.h5:/fields_grid/points</DataItem></Geometry>\n",
+        frame_name(k), m_frames[k].time, g.nx, g.nz, nodes);
+    for (const char* name : {"packing_fraction", "speed"})
+      out += fmt::format("    <Attribute Name=\"{0}\" AttributeType=\"Scalar\" Center=\"Node\">"
+                         "<DataItem Dimensions=\"{1} {2}\" NumberType=\"Float\" Precision=\"8\" "
+                         "Format=\"HDF\">{3}{0}</DataItem></Attribute>\n",
+                         name, g.nx, g.nz, f);
+    out += "   </Grid>\n";
+  }
+  out += "  </Grid>\n </Domain>\n</Xdmf>\n";
+  write_file_atomically(m_p.dir + "/fields.xdmf", out, "the fields' XDMF index", false);
 }
 
 } // namespace hf

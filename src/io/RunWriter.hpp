@@ -56,6 +56,7 @@ private:
   void write_series();
   void write_xdmf() const;
   std::string xdmf_frame(std::size_t k) const;
+  void write_fields_xdmf() const;
   void flush();
   // After a resume: drop frames and series rows written after the checkpoint.
   void reconcile();

@@ -137,14 +137,20 @@ FieldObserver::Measure FieldObserver::measure_fields(const CgFields& f) const {
   return m;
 }
 
-FieldSnapshot field_snapshot(const Simulation& sim, const FieldParams& p) {
-  const CgOptions o = cg_options(p);
-  FieldSnapshot out;
-  CgGrid& g = out.grid;
+CgGrid snapshot_grid(const FieldParams& p) {
+  CgGrid g;
   g.dx = p.dx;
   g.dz = 2.0 * p.dz;
   g.nx = column_count(p);
   g.nz = std::max<std::size_t>(1, std::size_t(std::ceil(p.z_top / g.dz)));
+  return g;
+}
+
+FieldSnapshot field_snapshot(const Simulation& sim, const FieldParams& p) {
+  const CgOptions o = cg_options(p);
+  FieldSnapshot out;
+  out.grid = snapshot_grid(p);
+  const CgGrid& g = out.grid;
   const CgFields f = coarse_grain(sim.particles(), g, o);
   const double v0 = p.static_speed * std::sqrt(p.g * p.diameter); // [m/s]
   const ColumnSurfaces c = find_surfaces(f, p.z_base, {v0});

@@ -49,6 +49,8 @@ struct FieldSnapshot {
   std::vector<double> free_surface, interface; // z_s, z_i per column [m] (NaN: none)
 };
 FieldSnapshot field_snapshot(const Simulation& sim, const FieldParams& p);
+// The grid of those snapshots (fixed for a run).
+CgGrid snapshot_grid(const FieldParams& p);
 
 class FieldObserver final : public Observer {
 public:
