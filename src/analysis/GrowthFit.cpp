@@ -119,9 +119,15 @@ GrowthFit fit_growth(const std::vector<double>& t_all, const std::vector<double>
   g.tau_stderr_s = std::sqrt(std::max(0.0, cov(1, 1)));
   g.t0_stderr_s = std::sqrt(std::max(0.0, cov(2, 2)));
 
+  // The semi-log line covers the growth only: over the fit's window, from t0
+  // until A_t first reaches 0.9 A_inf. A steady heap fluctuates by about 4 % of A_inf
+  // (W = 10 R, Q_in = 225 /s/mm), so a later dip below 0.9 A_inf is noise on
+  // a logarithm near its floor, not growth; taking such dips in gave semi-log
+  // R^2 of 0.72 on runs whose growth fit has R^2 0.97.
   std::vector<double> st, sy;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t[i] < g.t0_s || a[i] >= 0.9 * g.a_inf_m2) continue;
+    if (t[i] < g.t0_s) continue;
+    if (a[i] >= 0.9 * g.a_inf_m2) break;
     st.push_back(t[i]);
     sy.push_back(std::log((g.a_inf_m2 - a[i]) / g.a_inf_m2));
   }

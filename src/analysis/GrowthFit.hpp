@@ -26,7 +26,8 @@ struct GrowthFit {
   double window_start_s = 0;                // first sample fitted [s]
   std::size_t n = 0;                        // samples fitted
   // Semi-log check: ln((A_inf - A)/A_inf) against t should be a line of slope
-  // -1/tau while A_inf - A is well above the noise (A < 0.9 A_inf).
+  // -1/tau while A_inf - A is well above the noise: from t0 until A first
+  // reaches 0.9 A_inf.
   double semilog_slope_per_s = 0; // [1/s]
   double semilog_r2 = 0;          // [-]
   std::size_t semilog_n = 0;

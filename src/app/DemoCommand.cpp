@@ -160,7 +160,7 @@ template <class Row> void growth_rows(Row& row, const nlohmann::json& a, const s
       fmt::format("{} samples from t = {} s", g.value("samples", 0),
                   num(at(a, "growth", "window_start_s"), "{:.2f}")));
   row("semi-log linearity (R&sup2;)", num(at(a, "growth", "semilog_r2"), "{:.3f}"),
-      "ln((A_inf - A_t)/A_inf) against t while A_t &lt; 0.9 A_inf");
+      "ln((A_inf - A_t)/A_inf) against t from t0 until A_t first reaches 0.9 A_inf");
   row("gamma = 1/tau", num(at(a, "growth", "gamma_per_s"), "{:.3f}") + " 1/s", "");
   row("Gamma = L&sup2;/(2 tau)",
       num(at(a, "growth", "big_gamma_m2_per_s"), "{:.4g}") + " m&sup2;/s", "");

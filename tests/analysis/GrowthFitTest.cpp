@@ -45,6 +45,27 @@ TEST(GrowthFit, RecoversKnownParametersFromNoisyCurve) {
   EXPECT_NEAR(g.semilog_slope_per_s, -1.0 / 3.0, 0.03);
 }
 
+// The semi-log line stops where A_t first reaches 0.9 A_inf: a dip below it
+// once the heap is steady (here 0.85 A_inf from 15 to 15.5 s, as steady
+// heaps' A_t dips) is not growth and stays out.
+TEST(GrowthFit, SemilogLineEndsWhereTheHeapFirstReachesNineTenths) {
+  std::vector<double> t, a;
+  for (int k = 0; k <= 400; ++k) {
+    t.push_back(0.05 * k);
+    const bool dip = t.back() >= 15.0 && t.back() <= 15.5;
+    a.push_back(dip ? 0.85 * 0.05 : hf::growth_model(t.back(), 0.05, 3.0, 1.2));
+  }
+  const auto g = hf::fit_growth(t, a);
+  // Samples from the fit window's start (and t0) until A_t >= 0.9 A_inf,
+  // counted here.
+  std::size_t growth = 0;
+  for (std::size_t i = 0; i < t.size() && a[i] < 0.9 * g.a_inf_m2; ++i)
+    growth += t[i] >= g.t0_s && t[i] >= g.window_start_s;
+  EXPECT_EQ(g.semilog_n, growth);
+  EXPECT_GT(g.semilog_r2, 0.999);
+  EXPECT_NEAR(g.semilog_slope_per_s, -1.0 / g.tau_s, 0.01 / g.tau_s);
+}
+
 TEST(GrowthFit, ExactCurveIsFittedExactly) {
   std::vector<double> t, a;
   for (int k = 0; k <= 200; ++k) {
