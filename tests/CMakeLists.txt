@@ -38,39 +38,31 @@ heapflow_test(analysis_tests 1 analysis/GrowthFitTest.cpp analysis/WaveSpeedsTes
               analysis/BootstrapTest.cpp)
 heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)
 
-# run.h5 read back with h5py (python3-h5py from Debian, installed by scripts/setup).
-add_test(NAME RunFile.ReadableWithH5py
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/read_run_h5.py
-                 $<TARGET_FILE:heapflow> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
-                 /tmp/hf_h5py_run)
-set_tests_properties(RunFile.ReadableWithH5py PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+# A Python test (Debian's python3 and its packages, installed by
+# scripts/setup) run on the heapflow binary: NAME SCRIPT TIMEOUT ARGS...
+function(heapflow_python_test name script timeout)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+                                $<TARGET_FILE:heapflow> ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} ENVIRONMENT OMP_NUM_THREADS=1)
+endfunction()
+set(HF_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 
-# run.xdmf read back frame by frame with meshio (python3-meshio from Debian).
-add_test(NAME RunFile.ReadableWithMeshio
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/read_run_meshio.py
-                 $<TARGET_FILE:heapflow> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
-                 /tmp/hf_meshio_run)
-set_tests_properties(RunFile.ReadableWithMeshio PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
-# fields.xdmf (the coarse-grained fields' index) against run.h5.
-add_test(NAME RunFile.FieldsIndexMatches
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/read_fields_xdmf.py
-                 $<TARGET_FILE:heapflow> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/channel_fields.toml
-                 /tmp/hf_fields_xdmf)
-set_tests_properties(RunFile.FieldsIndexMatches PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+# run.h5 read back with h5py; run.xdmf frame by frame with meshio; fields.xdmf
+# (the coarse-grained fields' index) against run.h5.
+heapflow_python_test(RunFile.ReadableWithH5py io/read_run_h5.py 120
+                     ${HF_SCENES}/good_channel.toml /tmp/hf_h5py_run)
+heapflow_python_test(RunFile.ReadableWithMeshio io/read_run_meshio.py 120
+                     ${HF_SCENES}/good_channel.toml /tmp/hf_meshio_run)
+heapflow_python_test(RunFile.FieldsIndexMatches io/read_fields_xdmf.py 120
+                     ${HF_SCENES}/channel_fields.toml /tmp/hf_fields_xdmf)
 
 # The reports open in headless Chromium (Debian's chromium), moved away from
 # their folder: every figure decodes, the tables are there, the screenshot is
 # not blank. The reproduce report is made from the committed study results.
-add_test(NAME Report.DemoOpensInChromium
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/report_in_chromium.py
-                 $<TARGET_FILE:heapflow> demo ${CMAKE_CURRENT_SOURCE_DIR}/scenes/channel_fields.toml
-                 /tmp/hf_report_demo)
-add_test(NAME Report.ReproduceOpensInChromium
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/report_in_chromium.py
-                 $<TARGET_FILE:heapflow> reproduce ${PROJECT_SOURCE_DIR}/docs/reproduction/full
-                 /tmp/hf_report_repro)
-set_tests_properties(Report.DemoOpensInChromium Report.ReproduceOpensInChromium
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+heapflow_python_test(Report.DemoOpensInChromium app/report_in_chromium.py 300
+                     demo ${HF_SCENES}/channel_fields.toml /tmp/hf_report_demo)
+heapflow_python_test(Report.ReproduceOpensInChromium app/report_in_chromium.py 300
+                     reproduce ${PROJECT_SOURCE_DIR}/docs/reproduction/full /tmp/hf_report_repro)
 
 # Rendering (render/, VTK through OSMesa): its own main for --update-baselines.
 add_executable(render_tests render/RenderTest.cpp)
