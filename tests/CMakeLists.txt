@@ -34,6 +34,14 @@ heapflow_test(sweep_tests 2 app/SweepTest.cpp)
 target_link_libraries(sweep_tests PRIVATE hf_app_render)
 heapflow_render_executable(sweep_tests)
 heapflow_test(io_tests 1 io/RunFileTest.cpp io/CheckpointTest.cpp)
+# Preloaded into heapflow by the fault-injection test: SIGKILL at the K-th pwrite.
+add_library(kill_at_write SHARED support/KillAtWrite.cpp)
+target_link_libraries(kill_at_write PRIVATE ${CMAKE_DL_LIBS})
+# Outside the sanitizers: the test preloads it into any build of heapflow.
+target_compile_options(kill_at_write PRIVATE -fno-sanitize=all)
+target_link_options(kill_at_write PRIVATE -fno-sanitize=all)
+target_compile_definitions(io_tests PRIVATE KILL_AT_WRITE_LIBRARY="$<TARGET_FILE:kill_at_write>")
+add_dependencies(io_tests kill_at_write)
 heapflow_test(analysis_tests 1 analysis/GrowthFitTest.cpp analysis/WaveSpeedsTest.cpp
               analysis/BootstrapTest.cpp)
 heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)

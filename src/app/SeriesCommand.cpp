@@ -1,6 +1,7 @@
 #include "app/SeriesCommand.hpp"
 
 #include "core/Error.hpp"
+#include "io/UndoLog.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -50,6 +51,20 @@ std::string series_table(const std::string& dir, const std::vector<std::string>&
     out += "\n";
   }
   return out;
+}
+
+std::string recover_run_file(const std::string& dir) {
+  const std::string path = dir + "/run.h5";
+  switch (h5::roll_back(path)) {
+  case h5::RollBack::undone:
+    return path +
+           ": undid the flush a killed run left unfinished; it holds what its last flush did";
+  case h5::RollBack::busy:
+    throw RunError(path + ": a running heapflow is writing it; nothing to recover");
+  case h5::RollBack::nothing:
+    break;
+  }
+  return path + ": nothing to recover";
 }
 
 } // namespace hf

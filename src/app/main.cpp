@@ -185,6 +185,14 @@ int main(int argc, char** argv) {
   series_cmd->add_option("--every", series_every, "Print every K-th sample (and the last)")
       ->check(CLI::PositiveNumber);
 
+  std::string recover_dir;
+  auto* recover_cmd = app.add_subcommand(
+      "recover", "Undo the flush a killed run left unfinished in DIR/run.h5, so that any HDF5 "
+                 "reader opens it as of its last flush (heapflow's own commands do this first)");
+  recover_cmd->add_option("dir", recover_dir, "Run directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+
   CLI11_PARSE(app, argc, argv);
   demo.command = repro.command = command_line(argc, argv);
   try {
@@ -273,6 +281,8 @@ int main(int argc, char** argv) {
       }
     } else if (*series_cmd) {
       std::cout << hf::series_table(series_dir, series_names, series_every);
+    } else if (*recover_cmd) {
+      fmt::print("{}\n", hf::recover_run_file(recover_dir));
     } else if (*info_cmd) {
       const auto info = hf::scene_info(info_scene, info_sets);
       if (info_json)

@@ -39,6 +39,8 @@ public:
   ~Handle() { reset(); }
   hid_t get() const { return m_id; }
   explicit operator bool() const { return m_id >= 0; }
+  // Gives up ownership: the caller closes the identifier.
+  hid_t release() { return std::exchange(m_id, -1); }
   void reset() {
     if (m_id >= 0 && m_close) m_close(m_id);
     m_id = -1;

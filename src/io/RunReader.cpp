@@ -1,6 +1,9 @@
 #include "io/RunReader.hpp"
 
 #include "core/Error.hpp"
+#include "io/UndoLog.hpp"
+
+#include <fmt/core.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -80,6 +83,9 @@ std::vector<std::string> children(hid_t file, const std::string& group) {
 
 RunReader::RunReader(const std::string& dir) : m_path(dir + "/run.h5") {
   h5::quiet_errors();
+  // A run killed in the middle of a flush left the file half rewritten.
+  if (h5::roll_back(m_path) == h5::RollBack::undone)
+    fmt::print(stderr, "heapflow: {}: undid the flush a killed run left unfinished\n", m_path);
   h5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create a file access list");
   // The writer takes no lock either (docs/data-format.md): read while a run writes.
   H5Pset_file_locking(fapl.get(), false, true);

@@ -4,6 +4,7 @@
 
 #include "core/BinaryIO.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/UndoLog.hpp"
 
 #include <fmt/core.h>
 
@@ -55,12 +56,13 @@ void write_vertex_list(hid_t frame, std::size_t n) {
 }
 
 // Metadata stays in memory until a flush: with evictions off nothing but a
-// flush rewrites the file's structure, so a kill between flushes leaves the
-// last flushed state intact on disk. The format is capped at 1.8's: the 1.10
+// flush rewrites the file's structure. A flush itself is many writes; the
+// undo-log driver makes it all or nothing (io/UndoLog.hpp). The format is capped at 1.8's: the 1.10
 // superblock (version 3) marks a file "open for writing" and then refuses to
 // open it after a crash until `h5clear -s` is run on it.
 h5::Handle file_access() {
   h5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create a file access list");
+  h5::use_undo_log(fapl.get()); // each flush all or nothing: io/UndoLog.hpp
   h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_EARLIEST, H5F_LIBVER_V18),
             "set the file format");
   H5AC_cache_config_t mdc;
@@ -170,7 +172,13 @@ void RunWriter::reconcile() {
   flush();
 }
 
-RunWriter::~RunWriter() = default;
+// A close that succeeded left the file whole: its undo log can go.
+RunWriter::~RunWriter() {
+  if (!m_file) return;
+  if (H5Fclose(m_file.release()) < 0) return;
+  std::error_code ignored;
+  std::filesystem::remove(h5::undo_log_path(m_p.dir + "/run.h5"), ignored);
+}
 
 std::int64_t RunWriter::interval() const {
   if (m_p.frame_every_steps > 0) return std::min(m_p.frame_every_steps, m_p.flush_every_steps);
@@ -266,6 +274,7 @@ void RunWriter::write_series() {
 
 void RunWriter::flush() {
   h5::check(H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL), ("flush " + m_p.dir + "/run.h5").c_str());
+  h5::commit(m_file.get());
   write_xdmf();
 }
 

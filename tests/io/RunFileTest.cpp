@@ -1,8 +1,10 @@
 // DIR/run.h5 and DIR/run.xdmf: the layout of docs/data-format.md, the XDMF
 // index matching the frames, and a file that survives SIGKILL.
 #include "io/Checkpoint.hpp"
+#include "io/RunWriter.hpp"
 #include "support/TestSupport.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -84,7 +86,72 @@ void expect_xdmf_matches(const std::string& dir, hid_t file) {
   }
 }
 
+// Reads every value of a dataset, in its own type; false if any part fails.
+bool reads_whole(hid_t file, const std::string& path) {
+  const hid_t set = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (set < 0) return false;
+  const hid_t type = H5Dget_type(set), space = H5Dget_space(set);
+  const hid_t native = H5Tget_native_type(type, H5T_DIR_ASCEND);
+  const auto points = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  std::vector<unsigned char> buf(std::max<std::size_t>(points, 1) * H5Tget_size(native));
+  const bool ok = H5Dread(set, native, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) >= 0;
+  H5Tclose(native);
+  H5Tclose(type);
+  H5Sclose(space);
+  H5Dclose(set);
+  return ok;
+}
+
+// Runs ssh_quick with a frame and a flush every 0.005 s, killed by the shim
+// at its K-th pwrite; returns the wait status.
+int run_killed_at_write(const std::string& dir, long k) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string at = std::to_string(k);
+    setenv("LD_PRELOAD", KILL_AT_WRITE_LIBRARY, 1);
+    setenv("HEAPFLOW_KILL_AT_PWRITE", at.c_str(), 1);
+    setenv("ASAN_OPTIONS", "verify_asan_link_order=0", 1); // the shim comes first
+    execl(HEAPFLOW_BINARY, HEAPFLOW_BINARY, "run", test::scene_path("ssh_quick").c_str(),
+          "--quiet", "--threads", "1", "--out", dir.c_str(), "--set", "time.duration=0.6",
+          "--set", "output.frames_every_s=0.005", "--set", "output.flush_every_s=0.005",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
 } // namespace
+
+// A kill inside a flush. HDF5 rewrites a file's metadata in place, in many
+// writes; before the undo log (io/UndoLog.hpp), 39 of 96 kills placed this
+// way left a run.h5 whose /frames group no longer opened ("bad heap free
+// list"). 16 kill points spread over the first 80 frames (about 70 pwrites a
+// frame): each run is killed, `heapflow recover` undoes the unfinished
+// flush, and then every frame the XDMF indexes reads in full.
+TEST(RunFile, AKillInsideAFlushIsUndoneAndEveryIndexedFrameReads) {
+  for (long k = 37; k < 6000; k += 373) {
+    const std::string dir = "/tmp/hf_kill_at_write";
+    std::filesystem::remove_all(dir);
+    const int status = run_killed_at_write(dir, k);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+        << "pwrite " << k << ": the run was not killed (status " << status << ")";
+    const auto recovered = test::heapflow("recover " + dir);
+    ASSERT_EQ(recovered.exit_code, 0) << recovered.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/run.h5.undo")) << "pwrite " << k;
+    if (!std::filesystem::exists(dir + "/run.xdmf")) continue; // killed before the first flush
+    const hid_t file = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file, 0) << "pwrite " << k << ": run.h5 does not open";
+    const auto items = xdmf_items(test::slurp(dir + "/run.xdmf"));
+    std::size_t whole = 0;
+    for (const auto& it : items)
+      whole += reads_whole(file, it.path);
+    EXPECT_EQ(whole, items.size()) << "pwrite " << k << ": datasets of indexed frames lost";
+    EXPECT_LE(frame_count(file), xdmf_frames(test::slurp(dir + "/run.xdmf")) + 1);
+    H5Fclose(file);
+  }
+}
 
 TEST(RunFile, HoldsSceneFramesSeriesAndSpacetimeAndTheXdmfMatches) {
   const std::string dir = "/tmp/hf_run_file";
@@ -154,6 +221,8 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
     int status = 0;
     waitpid(pid, &status, 0);
     ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+    const auto recovered = test::heapflow("recover " + dir);
+    ASSERT_EQ(recovered.exit_code, 0) << recovered.err;
     const hid_t file = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     ASSERT_GE(file, 0) << "run.h5 does not open after SIGKILL at " << delay_ms << " ms";
     const hsize_t frames = frame_count(file);
@@ -167,6 +236,59 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
     expect_xdmf_matches(dir, file);
     H5Fclose(file);
   }
+}
+
+// The worst moment for a kill, made deterministic: on_frame runs after a
+// frame's data are written and before the flush that indexes it, so a copy
+// of run.h5 taken then is what SIGKILL at that moment leaves. Every frame
+// flushed before it must read. 120 frames from an empty channel cross the
+// moments when the /frames group's name heap outgrows its block while the
+// frames are still small (the run is 20 steps a frame); HDF5 gives the freed
+// block to the next small dataset and writes its values there at once, while
+// the file on disk still points at it (seen in CI as "bad heap free list").
+TEST(RunFile, EveryFlushedFrameReadsAtTheMomentBeforeEachFlush) {
+  const std::string dir = "/tmp/hf_before_flush", copy = dir + "/copy.h5";
+  std::filesystem::remove_all(dir);
+  BuiltScene built = test::build_scene("ssh_quick");
+  Simulation& sim = *built.sim;
+  SeriesStore series;
+  RunWriterParams p;
+  p.dir = dir;
+  p.frame_every_steps = 20;
+  p.flush_every_steps = 20;
+  std::size_t checked = 0, unreadable = 0;
+  std::string first_bad;
+  p.on_frame = [&](const FrameView&, std::size_t index) {
+    std::filesystem::copy_file(dir + "/run.h5", copy,
+                               std::filesystem::copy_options::overwrite_existing);
+    hid_t f = -1;
+    H5E_BEGIN_TRY {
+      f = H5Fopen(copy.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    }
+    H5E_END_TRY;
+    for (std::size_t k = 0; k < index; ++k) {
+      const std::string g = "/frames/" + fmt::format("{:06d}", k);
+      bool ok = f >= 0;
+      H5E_BEGIN_TRY {
+        for (const char* set : {"position", "state", "vertex", "id"})
+          ok = ok && !dims_of(f, g + "/" + set).empty();
+      }
+      H5E_END_TRY;
+      if (!ok && unreadable++ == 0)
+        first_bad = fmt::format("{} in the copy taken at frame {}", g, index);
+    }
+    checked += index;
+    if (f >= 0) H5Fclose(f);
+  };
+  {
+    RunWriter writer(p, series);
+    for (int frame = 0; frame < 120; ++frame) {
+      writer.observe(sim);
+      sim.step(20);
+    }
+  }
+  EXPECT_EQ(checked, 120u * 119u / 2u);
+  EXPECT_EQ(unreadable, 0u) << "first: " << first_bad;
 }
 
 // A full disk, as a file-size limit: prlimit --fsize, with SIGXFSZ ignored so
