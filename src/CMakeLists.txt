@@ -53,7 +53,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 heapflow_module(io
-  SOURCES io/AtomicFile.cpp io/H5Handle.cpp io/UndoLog.cpp io/RunWriter.cpp io/Checkpoint.cpp io/RunReader.cpp io/FrameView.cpp
+  SOURCES io/AtomicFile.cpp io/H5Handle.cpp io/UndoLog.cpp io/XdmfIndex.cpp io/RunWriter.cpp io/Checkpoint.cpp io/RunReader.cpp io/FrameView.cpp
   DEPS hf_observe)
 target_include_directories(hf_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hf_io PUBLIC ${HDF5_C_LIBRARIES})

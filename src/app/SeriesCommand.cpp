@@ -2,6 +2,7 @@
 
 #include "core/Error.hpp"
 #include "io/UndoLog.hpp"
+#include "io/XdmfIndex.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -55,16 +56,17 @@ std::string series_table(const std::string& dir, const std::vector<std::string>&
 
 std::string recover_run_file(const std::string& dir) {
   const std::string path = dir + "/run.h5";
-  switch (h5::roll_back(path)) {
-  case h5::RollBack::undone:
-    return path +
-           ": undid the flush a killed run left unfinished; it holds what its last flush did";
-  case h5::RollBack::busy:
+  const h5::RollBack undo = h5::roll_back(path);
+  if (undo == h5::RollBack::busy)
     throw RunError(path + ": a running heapflow is writing it; nothing to recover");
-  case h5::RollBack::nothing:
-    break;
-  }
-  return path + ": nothing to recover";
+  // A kill in the middle of an index append can tear it: make both again.
+  const std::size_t frames = rebuild_indexes(dir);
+  return fmt::format(
+      "{}: {}; run.xdmf indexes its {} frames", path,
+      undo == h5::RollBack::undone
+          ? "undid the flush a killed run left unfinished, so it holds its last flush"
+          : "no unfinished flush",
+      frames);
 }
 
 } // namespace hf

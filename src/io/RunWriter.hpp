@@ -7,6 +7,7 @@
 // file that opens and holds everything up to the last flush.
 #include "io/FrameView.hpp"
 #include "io/H5Handle.hpp"
+#include "io/XdmfIndex.hpp"
 #include "observe/FieldObserver.hpp"
 #include "observe/Observer.hpp"
 #include "observe/SeriesStore.hpp"
@@ -54,9 +55,7 @@ private:
   void write_frame(const Simulation& sim);
   void write_fields(hid_t frame, const FieldSnapshot& f);
   void write_series();
-  void write_xdmf() const;
-  std::string xdmf_frame(std::size_t k) const;
-  void write_fields_xdmf() const;
+  void write_xdmf();
   void flush();
   // After a resume: drop frames and series rows written after the checkpoint.
   void reconcile();
@@ -69,6 +68,8 @@ private:
   const SeriesStore& m_series;
   h5::Handle m_file;
   std::vector<FrameInfo> m_frames;
+  XmlIndex m_run_index, m_fields_index; // run.xdmf, fields.xdmf
+  std::size_t m_indexed = 0;            // frames the indexes hold
   std::int64_t m_last_frame_step = -1;
   struct SeriesSets {
     h5::AppendableDoubles t, value;

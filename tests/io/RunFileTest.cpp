@@ -111,9 +111,9 @@ int run_killed_at_write(const std::string& dir, long k) {
     setenv("LD_PRELOAD", KILL_AT_WRITE_LIBRARY, 1);
     setenv("HEAPFLOW_KILL_AT_PWRITE", at.c_str(), 1);
     setenv("ASAN_OPTIONS", "verify_asan_link_order=0", 1); // the shim comes first
-    execl(HEAPFLOW_BINARY, HEAPFLOW_BINARY, "run", test::scene_path("ssh_quick").c_str(),
-          "--quiet", "--threads", "1", "--out", dir.c_str(), "--set", "time.duration=0.6",
-          "--set", "output.frames_every_s=0.005", "--set", "output.flush_every_s=0.005",
+    execl(HEAPFLOW_BINARY, HEAPFLOW_BINARY, "run", test::scene_path("ssh_quick").c_str(), "--quiet",
+          "--threads", "1", "--out", dir.c_str(), "--set", "time.duration=0.6", "--set",
+          "output.frames_every_s=0.005", "--set", "output.flush_every_s=0.005",
           static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -150,6 +150,26 @@ TEST(RunFile, AKillInsideAFlushIsUndoneAndEveryIndexedFrameReads) {
     EXPECT_EQ(whole, items.size()) << "pwrite " << k << ": datasets of indexed frames lost";
     EXPECT_LE(frame_count(file), xdmf_frames(test::slurp(dir + "/run.xdmf")) + 1);
     H5Fclose(file);
+  }
+}
+
+// The indexes grow by appending in place, so a kill can tear one; `heapflow
+// recover` makes both again from run.h5, and they come out byte for byte as
+// the run wrote them.
+TEST(RunFile, RecoverMakesATornIndexAgainAsTheRunWroteIt) {
+  const std::string dir = "/tmp/hf_torn_index";
+  std::filesystem::remove_all(dir);
+  const auto r = test::heapflow(
+      "run " + test::scene_path(std::string(HEAPFLOW_SOURCE_DIR) + "/tests/scenes/channel_fields") +
+      " --quiet --threads 1 --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"/run.xdmf", "/fields.xdmf"}) {
+    const std::string path = dir + name, whole = test::slurp(path);
+    ASSERT_GE(xdmf_items(whole).size(), 3u) << name; // several frames' DataItems
+    std::filesystem::resize_file(path, whole.size() / 2);
+    const auto recovered = test::heapflow("recover " + dir);
+    ASSERT_EQ(recovered.exit_code, 0) << recovered.err;
+    EXPECT_EQ(test::slurp(path), whole) << name;
   }
 }
 
