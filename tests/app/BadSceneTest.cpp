@@ -1,6 +1,7 @@
 // Every malformed scene in tests/scenes/bad/ stops with one line
 // "error: FILE:LINE: key: message" and exit code 2, and none crashes. The
-// first line of each file says what the message must contain.
+// first line of each file says what the message must contain: the key and
+// the reason (the value and the range docs/scene-format.md gives it).
 #include "support/TestSupport.hpp"
 
 #include <gtest/gtest.h>
@@ -43,6 +44,8 @@ TEST_P(BadScene, GivesOneLineErrorAndExitCode2) {
   std::getline(in, first);
   ASSERT_EQ(first.rfind("# expect: ", 0), 0u) << "first line must say what to expect";
   const std::string expect = first.substr(10);
+  // The key alone says where, not why: the reason must be checked too.
+  ASSERT_FALSE(expect.ends_with(": ")) << "the first line must give the reason after the key";
   for (const char* cmd : {"run", "info"}) {
     const std::string extra = std::string(cmd) == "run" ? " --out /tmp/hf_bad_scene" : "";
     const auto r = test::heapflow(std::string(cmd) + " " + file + extra);
