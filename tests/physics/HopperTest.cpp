@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -115,6 +116,60 @@ TEST(Hopper, InsertedEqualsPresentPlusRemovedExactly) {
     EXPECT_EQ(counter(sim, "inserted"), present + counter(sim, "removed")) << "t = " << sim.time();
   }
   EXPECT_GT(counter(sim, "removed"), 50) << "grains must have reached the outlet";
+}
+
+// m_out is the mass of the grains the outlet took: each grain that leaves
+// between two looks is found by its id, and its mass computed from its
+// radius and the material's density, 4/3 pi R^3 rho (rho = 2500 kg/m^3 in
+// good_channel; the outlet is the only thing that removes grains). Q_out
+// is m_out's change over each full interval of the outflow series.
+TEST(Outlet, MassOutIsTheMassOfTheGrainsRemovedAndQOutItsRate) {
+  auto built = test::build_scene(kChannel, {"hopper.rate_per_mm=40"});
+  Simulation& sim = *built.sim;
+  const auto free_grain_masses = [&] {
+    std::map<std::int64_t, double> out;
+    const ParticleStore& s = sim.particles();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.state[i] == ParticleState::free)
+        out[s.id[i]] = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius[i], 3) * 2500.0;
+    return out;
+  };
+  double expected = 0;
+  auto before = free_grain_masses();
+  for (int k = 0; k < 40; ++k) {
+    sim.step(static_cast<std::int64_t>(0.025 / sim.dt()));
+    const auto now = free_grain_masses();
+    for (const auto& [id, m] : before)
+      if (!now.count(id)) expected += m;
+    before = now;
+  }
+  ASSERT_GT(expected, 0) << "grains must have reached the outlet";
+  EXPECT_NEAR(counter(sim, "m_out_kg") / expected, 1.0, 1e-12);
+
+  const std::string dir = "/tmp/hf_outlet_rate";
+  const auto r = test::heapflow("run " + kChannel + ".toml --quiet --threads 1 --out " + dir +
+                                " --set hopper.rate_per_mm=40 --set time.duration=1.0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto series = nlohmann::json::parse(test::slurp(dir + "/series.json"));
+  const auto& m = series["m_out_kg"];
+  const auto& q = series["q_out_kg_per_s"];
+  ASSERT_GT(q["t_s"].size(), 5u);
+  EXPECT_GT(m["value"].back().get<double>(), 0.0);
+  std::size_t checked = 0;
+  for (std::size_t k = 1; k < q["t_s"].size(); ++k) {
+    // The two m_out samples that bound this Q_out sample.
+    const double t1 = q["t_s"][k].get<double>(), t0 = q["t_s"][k - 1].get<double>();
+    double m0 = -1, m1 = -1;
+    for (std::size_t j = 0; j < m["t_s"].size(); ++j) {
+      if (m["t_s"][j].get<double>() == t0) m0 = m["value"][j].get<double>();
+      if (m["t_s"][j].get<double>() == t1) m1 = m["value"][j].get<double>();
+    }
+    ASSERT_GE(m0, 0) << "no m_out sample at t = " << t0;
+    ASSERT_GE(m1, 0) << "no m_out sample at t = " << t1;
+    EXPECT_NEAR(q["value"][k].get<double>(), (m1 - m0) / (t1 - t0), 1e-12) << "t = " << t1;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5u);
 }
 
 TEST(Hopper, SaysSoWhenItCannotKeepUp) {
