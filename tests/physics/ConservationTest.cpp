@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace hf {
 namespace {
@@ -37,15 +39,33 @@ TEST(Conservation, ElasticGasEnergyDriftBelow1e5Over1e5Steps) {
   Simulation& sim = *b.sim;
   ASSERT_EQ(sim.particles().size(), 100u);
   const double e0 = total_energy(sim, 1e4);
-  sim.step(100000);
+  // Stepped 10 at a time, a fifth of a contact's 50 steps: every
+  // grain-grain contact is seen overlapping at least once, so its onsets
+  // are counted here, independently of the simulator's contact lists.
+  std::size_t collisions = 0;
+  std::vector<char> touching(100 * 100, 0);
+  for (int chunk = 0; chunk < 10000; ++chunk) {
+    sim.step(10);
+    const ParticleStore& s = sim.particles();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      for (std::size_t j = i + 1; j < s.size(); ++j) {
+        const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+        const double reach = s.radius[i] + s.radius[j];
+        const char now = dx * dx + dy * dy + dz * dz < reach * reach;
+        char& was = touching[std::min(s.id[i], s.id[j]) * 100 + std::max(s.id[i], s.id[j])];
+        collisions += now && !was;
+        was = now;
+      }
+  }
   const double e1 = total_energy(sim, 1e4);
   const double drift = std::fabs(e1 - e0) / e0;
   RecordProperty("relative_energy_drift", std::to_string(drift));
   std::printf("elastic gas: relative energy drift %.3e over 1e5 steps\n", drift);
   EXPECT_LT(drift, 1e-5);
-  // Grains must actually have collided: more than one neighbour rebuild and
-  // a velocity distribution that is no longer the initial one.
-  EXPECT_GT(sim.rebuild_count(), 10);
+  // Grains must actually have collided (free flight alone also triggers
+  // neighbour rebuilds, so those prove nothing): two collisions a grain.
+  std::printf("elastic gas: %zu grain-grain collisions\n", collisions);
+  EXPECT_GE(collisions, 100u);
 }
 
 TEST(Conservation, CollidingCloudConservesLinearMomentum) {

@@ -120,12 +120,43 @@ TEST(HardCase, WedgedGrainUnderAPileGainsNoEnergy) {
     // The grains start at rest, so e0 is the most they can ever have; the
     // elastic energy in contacts (not counted) only lowers the sum further.
     double worst_gain = -1e300;
+    // The wedged grain on its own, until the first poured grain reaches it:
+    // it starts at rest touching the wall and both base grains, so its
+    // kinetic plus gravitational energy can only fall (its contacts store
+    // energy and damp it). Allowed: its static contact energy scale m g
+    // delta, delta = m g / k_n, 60 times less than rattling at 1 cm/s.
+    const ParticleStore& s = sim.particles();
+    const auto wedged_energy = [&] {
+      const std::int64_t w = s.index_of(0);
+      const double v2 = s.vx[w] * s.vx[w] + s.vy[w] * s.vy[w] + s.vz[w] * s.vz[w];
+      const double w2 = s.wx[w] * s.wx[w] + s.wy[w] * s.wy[w] + s.wz[w] * s.wz[w];
+      const double m = s.mass[w], r = s.radius[w];
+      return 0.5 * m * v2 + 0.5 * 0.4 * m * r * r * w2 + m * 9.81 * s.z[w];
+    };
+    const auto reached = [&] { // a poured grain touches the wedged one
+      const std::int64_t w = s.index_of(0);
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.id[i] < 3) continue; // the wedged grain and the two frozen ones
+        const double dx = s.x[i] - s.x[w], dy = s.y[i] - s.y[w], dz = s.z[i] - s.z[w];
+        const double reach = s.radius[i] + s.radius[w];
+        if (dx * dx + dy * dy + dz * dz < reach * reach) return true;
+      }
+      return false;
+    };
+    const double mw = s.mass[s.index_of(0)], wedged0 = wedged_energy();
+    const double allowed_local = mw * 9.81 * (mw * 9.81 / 1.0e4);
+    double worst_local = -1e300, arrival = -1;
     const std::int64_t chunk = 50, steps = built.derived.steps;
     for (std::int64_t k = 0; k < steps; k += chunk) {
       sim.step(chunk);
       worst_gain = std::max(worst_gain, mechanical_energy(sim) - e0);
+      if (arrival < 0 && reached()) arrival = sim.time();
+      if (arrival < 0) worst_local = std::max(worst_local, wedged_energy() - wedged0);
     }
-    const ParticleStore& s = sim.particles();
+    std::printf("%s: wedged grain alone until t = %.4f s: largest gain %.3g J (allowed %.3g J)\n",
+                law, arrival, worst_local, allowed_local);
+    EXPECT_GT(arrival, 0.01) << law << ": the pile must reach it, and only after a while";
+    EXPECT_LE(worst_local, allowed_local) << law;
     const std::int64_t w = s.index_of(0);
     const double v = std::sqrt(s.vx[w] * s.vx[w] + s.vy[w] * s.vy[w] + s.vz[w] * s.vz[w]);
     std::printf("%s: E0 = %.6g J, largest gain %.3g J, wedged grain at %.3g m/s, y - r = %.3g m\n",
