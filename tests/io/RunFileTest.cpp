@@ -102,24 +102,47 @@ bool reads_whole(hid_t file, const std::string& path) {
   return ok;
 }
 
-// Runs ssh_quick with a frame and a flush every 0.005 s, killed by the shim
-// at its K-th pwrite; returns the wait status.
-int run_killed_at_write(const std::string& dir, long k) {
+// Runs ssh_quick with these --set values, killed by the shim at its K-th
+// pwrite; returns the wait status.
+int run_killed_at_write(const std::string& dir, long k, const std::vector<std::string>& sets) {
+  std::vector<std::string> args = {HEAPFLOW_BINARY, "run",       test::scene_path("ssh_quick"),
+                                   "--quiet",       "--threads", "1",
+                                   "--out",         dir};
+  for (const auto& set : sets)
+    args.insert(args.end(), {"--set", set});
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string at = std::to_string(k);
     setenv("LD_PRELOAD", KILL_AT_WRITE_LIBRARY, 1);
     setenv("HEAPFLOW_KILL_AT_PWRITE", at.c_str(), 1);
     setenv("ASAN_OPTIONS", "verify_asan_link_order=0", 1); // the shim comes first
-    execl(HEAPFLOW_BINARY, HEAPFLOW_BINARY, "run", test::scene_path("ssh_quick").c_str(), "--quiet",
-          "--threads", "1", "--out", dir.c_str(), "--set", "time.duration=0.6", "--set",
-          "output.frames_every_s=0.005", "--set", "output.flush_every_s=0.005",
-          static_cast<char*>(nullptr));
+    std::vector<char*> argv;
+    for (auto& a : args)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(HEAPFLOW_BINARY, argv.data());
     _exit(127);
   }
   int status = 0;
   waitpid(pid, &status, 0);
   return status;
+}
+
+// A dataset's values as raw bytes (in its native type), or empty.
+std::vector<unsigned char> raw_values(hid_t file, const std::string& path) {
+  const hid_t set = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  if (set < 0) return {};
+  const hid_t type = H5Dget_type(set), space = H5Dget_space(set);
+  const hid_t native = H5Tget_native_type(type, H5T_DIR_ASCEND);
+  const auto points = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  std::vector<unsigned char> buf(points * H5Tget_size(native));
+  if (points > 0 && H5Dread(set, native, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+    buf.clear();
+  H5Tclose(native);
+  H5Tclose(type);
+  H5Sclose(space);
+  H5Dclose(set);
+  return buf;
 }
 
 } // namespace
@@ -134,7 +157,8 @@ TEST(RunFile, AKillInsideAFlushIsUndoneAndEveryIndexedFrameReads) {
   for (long k = 37; k < 6000; k += 373) {
     const std::string dir = "/tmp/hf_kill_at_write";
     std::filesystem::remove_all(dir);
-    const int status = run_killed_at_write(dir, k);
+    const int status = run_killed_at_write(
+        dir, k, {"time.duration=0.6", "output.frames_every_s=0.005", "output.flush_every_s=0.005"});
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
         << "pwrite " << k << ": the run was not killed (status " << status << ")";
     const auto recovered = test::heapflow("recover " + dir);
@@ -151,6 +175,58 @@ TEST(RunFile, AKillInsideAFlushIsUndoneAndEveryIndexedFrameReads) {
     EXPECT_LE(frame_count(file), xdmf_frames(test::slurp(dir + "/run.xdmf")) + 1);
     H5Fclose(file);
   }
+}
+
+// A run killed well after a checkpoint, then resumed, ends with the run.h5
+// of a run never killed: the frames and series rows written after the
+// checkpoint are dropped on resume and written again, none twice, every
+// value bit for bit.
+TEST(RunFile, AResumedRunHoldsTheFramesAndRowsOfARunNeverKilled) {
+  const std::vector<std::string> sets = {"time.duration=0.3", "output.frames_every_s=0.01",
+                                         "output.checkpoint_every_s=0.05"};
+  const std::string whole = "/tmp/hf_resume_whole", killed = "/tmp/hf_resume_killed";
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(killed);
+  std::string args;
+  for (const auto& set : sets)
+    args += " --set " + set;
+  const auto r = test::heapflow("run " + test::scene_path("ssh_quick") + " --quiet --threads 1 " +
+                                "--out " + whole + args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The whole run makes 4,547 pwrites: killed at the 4,300th, after the
+  // checkpoint at 0.25 s and frames past it.
+  const int status = run_killed_at_write(killed, 4300, sets);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run was not killed (status " << status << ")";
+  ASSERT_EQ(test::heapflow("recover " + killed).exit_code, 0);
+  const hid_t partial = H5Fopen((killed + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hsize_t before = partial >= 0 ? frame_count(partial) : 0;
+  if (partial >= 0) H5Fclose(partial);
+  const auto resumed = test::heapflow("run --resume " + killed + " --quiet --threads 1");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const auto ckpt = nlohmann::json::parse(test::slurp(killed + "/summary.json"));
+  const hid_t a = H5Fopen((whole + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t b = H5Fopen((killed + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(a, 0);
+  ASSERT_GE(b, 0);
+  std::printf("killed with %llu frames written, resumed from step %d\n",
+              static_cast<unsigned long long>(before), ckpt["resumed_from_step"].get<int>());
+  // The last frame the kill left is later than the checkpoint resumed from.
+  const double dt = ckpt["simulated_time_s"].get<double>() / ckpt["steps"].get<double>();
+  EXPECT_GT(0.01 * static_cast<double>(before - 1), ckpt["resumed_from_step"].get<double>() * dt)
+      << "the kill must come after frames past a checkpoint";
+  ASSERT_EQ(frame_count(a), frame_count(b));
+  for (hsize_t k = 0; k < frame_count(a); ++k)
+    for (const char* set : {"position", "velocity", "id", "radius"}) {
+      const std::string path = fmt::format("/frames/{:06d}/{}", k, set);
+      const auto va = raw_values(a, path);
+      ASSERT_FALSE(va.empty()) << path;
+      EXPECT_TRUE(va == raw_values(b, path)) << path << " differs";
+    }
+  for (const char* path :
+       {"/series/heap_area_m2/t", "/series/heap_area_m2/value", "/spacetime/h/h"})
+    EXPECT_TRUE(raw_values(a, path) == raw_values(b, path)) << path << " differs";
+  H5Fclose(a);
+  H5Fclose(b);
 }
 
 // The indexes grow by appending in place, so a kill can tear one; `heapflow
