@@ -9,8 +9,25 @@
 
 namespace hf {
 
+namespace {
+// The channel as it is now, not as the scene began it: the front end
+// (src/app/SteerSession) moves the side wall y = W and turns gravity,
+// g = |g| (sin theta, 0, -cos theta). Without gravity or a side wall the
+// scene's values stand.
+double gap_now(const Simulation& sim, double scene_width) {
+  for (const Plane& w : sim.walls())
+    if (w.name == "side_yW") return w.point.y();
+  return scene_width;
+}
+double tilt_now(const Simulation& sim, double scene_tilt) {
+  const Vec3& g = sim.gravity();
+  return g.squaredNorm() > 0 ? std::atan2(g.x(), -g.z()) : scene_tilt;
+}
+} // namespace
+
 HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
   const ParticleStore& s = sim.particles();
+  const double width = gap_now(sim, m_p.width), tilt = tilt_now(sim, m_p.tilt);
   const int nb = std::max(1, static_cast<int>(std::ceil(m_p.length / m_p.bin_width)));
   const double v_static = m_p.static_speed * std::sqrt(m_p.g * m_p.diameter); // [m/s]
   constexpr double none = -std::numeric_limits<double>::infinity();
@@ -37,7 +54,7 @@ HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
     sum_vx[std::size_t(b) * nz + k] += s.vx[i];
     count[std::size_t(b) * nz + k] += 1;
   }
-  m.area_count = v_static_total / (m_p.packing_fraction * m_p.width);
+  m.area_count = v_static_total / (m_p.packing_fraction * width);
   // Surface fit over the bins where the static heap is at least d thick.
   double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
   for (int b = 0; b < nb; ++b) {
@@ -64,7 +81,7 @@ HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
       rss += r * r;
     }
     m.residual = std::sqrt(rss / n);
-    m.phi_deg = (m_p.tilt + std::atan(-slope)) * 180.0 / std::numbers::pi;
+    m.phi_deg = (tilt + std::atan(-slope)) * 180.0 / std::numbers::pi;
   }
   // Flow height per bin: slices (with at least 2 grains) moving faster than
   // flow_fraction of the fastest slice.
@@ -92,6 +109,7 @@ HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
   m.flow_height = h_n > 0 ? h_sum / h_n : 0.0;
   // Velocity profiles over the fit range.
   const int nzp = std::max(1, static_cast<int>(std::ceil(m_p.profile_height / m_p.slice)));
+  // The y profile's axis is the scene's gap: a recorded grid keeps its columns.
   const int nyp = std::max(1, static_cast<int>(std::ceil(m_p.width / m_p.slice)));
   std::vector<double> vz(nzp, 0.0), vy(nyp, 0.0);
   std::vector<int> cz(nzp, 0), cy(nyp, 0);

@@ -71,11 +71,19 @@ int build_state(ParticleStore& s) {
   return static_grains;
 }
 
-// first_vx: the first (static) grain's v_x [m/s].
-std::unique_ptr<Simulation> make(int& static_grains, double first_vx = 0) {
+// first_vx: the first (static) grain's v_x [m/s]. channel: with gravity at
+// theta and side walls y = 0 and y = gap named as [channel] names them.
+std::unique_ptr<Simulation> make(int& static_grains, double first_vx = 0, bool channel = false,
+                                 double gap = W) {
   SimulationSetup setup;
   static_grains = build_state(setup.particles);
   setup.particles.vx[0] = first_vx;
+  if (channel) {
+    const double t = theta_deg * std::numbers::pi / 180;
+    setup.gravity = 9.81 * Vec3(std::sin(t), 0, -std::cos(t));
+    setup.walls.push_back(Plane{Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3::Zero(), "side_y0"});
+    setup.walls.push_back(Plane{Vec3(0, gap, 0), Vec3(0, -1, 0), Vec3::Zero(), "side_yW"});
+  }
   setup.dt = 1e-6;
   setup.skin = 1e-4;
   ContactParameters cp;
@@ -108,6 +116,23 @@ TEST(HeapObserver, RecoversTheWedgeAngleAreaAndFlowHeight) {
   EXPECT_NEAR(m.flow_height, moving_slices * R, 1e-12);
   for (double h : m.h)
     EXPECT_NEAR(h, moving_slices * R, 1e-12);
+}
+
+// After the front end turns gravity or moves the side wall, A_t and phi
+// follow the channel as it is, not the scene's first W and theta: the same
+// grains give phi = theta_now + 12 deg and A_t = N v / (0.6 W_now).
+TEST(HeapObserver, FollowsTheTiltAndGapTheChannelHasNow) {
+  int n_static = 0;
+  SeriesStore store;
+  HeapObserver heap(params(), store); // the scene's W = 10 mm, theta = 30 deg
+  const double v = 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  auto sim = make(n_static, 0, true);
+  EXPECT_NEAR(heap.measure(*sim).phi_deg, theta_deg + slope_deg, 1e-9);
+  const double t = 20 * std::numbers::pi / 180;
+  sim->set_gravity(9.81 * Vec3(std::sin(t), 0, -std::cos(t)));
+  EXPECT_NEAR(heap.measure(*sim).phi_deg, 20 + slope_deg, 1e-9);
+  auto wider = make(n_static, 0, true, 0.015); // the side wall moved to 15 mm
+  EXPECT_NEAR(heap.measure(*wider).area_count, n_static * v / (0.6 * 0.015), 1e-12);
 }
 
 TEST(HeapObserver, AThresholdAboveTheFlowSpeedCountsEverythingStatic) {
