@@ -1,4 +1,4 @@
-// heapflow: the command line (design.md, "Interfaces others rely on").
+// heapflow: the command line (README.md lists the commands).
 #include "app/DemoCommand.hpp"
 #include "app/Ensemble.hpp"
 #include "app/RenderCommand.hpp"
@@ -187,8 +187,9 @@ int main(int argc, char** argv) {
 
   std::string recover_dir;
   auto* recover_cmd = app.add_subcommand(
-      "recover", "Undo the flush a killed run left unfinished in DIR/run.h5, so that any HDF5 "
-                 "reader opens it as of its last flush (heapflow's own commands do this first)");
+      "recover", "After a killed run: undo the flush it left unfinished in DIR/run.h5 and make "
+                 "run.xdmf and fields.xdmf again from it, so that any HDF5 or XDMF reader opens "
+                 "them as of the last flush (heapflow's own commands undo the flush first)");
   recover_cmd->add_option("dir", recover_dir, "Run directory")
       ->required()
       ->check(CLI::ExistingDirectory);

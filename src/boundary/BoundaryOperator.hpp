@@ -1,7 +1,7 @@
 #pragma once
-// Boundaries add or remove particles (design.md: walls are geometry, boundaries
-// are operators). The simulation applies every operator at a fixed interval of
-// steps, serially, so the result does not depend on the thread count.
+// Boundaries add or remove particles (walls are geometry, boundaries are
+// operators, as in MercuryDPM's Walls and Boundaries). The simulation applies every operator at a
+// fixed interval of steps, serially, so the result does not depend on the thread count.
 #include "core/ParticleStore.hpp"
 
 #include <cstdint>

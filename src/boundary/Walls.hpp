@@ -1,5 +1,6 @@
 #pragma once
-// Flat walls: geometry that particles touch (design.md: walls vs boundaries).
+// Flat walls: geometry that particles touch (boundaries, which add or remove them:
+// BoundaryOperator.hpp).
 #include "core/Plane.hpp"
 #include "core/Vec3.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 // The pair and wall force loops, written once for every contact law.
 //
-// Determinism (design.md, "Hot loops"): the rows of the half pair list are cut
+// Determinism (ARCHITECTURE.md, "One step"): the rows of the half pair list are cut
 // into groups of a fixed size that depends on the particle count only, never on
 // the thread count. A thread takes a whole group and computes its pairs in list
 // order (in blocks, by the SIMD loop of contact/PairBlock.hpp), adding each

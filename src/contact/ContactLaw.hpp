@@ -1,6 +1,6 @@
 #pragma once
 // Composition of contact sub-models, one per role, resolved at compile time
-// (design.md, "Only the effects a scene names"). A role whose model is
+// (ARCHITECTURE.md, "Only the named effects run"). A role whose model is
 // disabled costs nothing: its code is removed by `if constexpr`.
 #include "contact/ContactGeom.hpp"
 #include "contact/rolling/RollingNone.hpp"

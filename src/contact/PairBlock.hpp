@@ -1,6 +1,6 @@
 #pragma once
 // A block of pair contacts in structure-of-arrays form, so the contact law runs
-// as one SIMD loop over contacts (design.md, "Hot loops").
+// as one SIMD loop over contacts (ARCHITECTURE.md, "One step").
 //
 // The pair pass works in three stages per block of contacts: it gathers every
 // touching pair's differences (positions, velocities, surface velocities) and

@@ -1,6 +1,6 @@
 #pragma once
 // A frame of the particle state as plain arrays: what run.h5 /frames/NNNNNN
-// holds and what render/ draws (design.md, "reader -> FrameView").
+// holds and what render/ draws (ARCHITECTURE.md, io/).
 #include <cstdint>
 #include <string>
 #include <vector>

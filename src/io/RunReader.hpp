@@ -1,7 +1,7 @@
 #pragma once
 // Reads a run directory's run.h5 (docs/data-format.md) into plain arrays:
 // the frames, the series, the h(x,t) diagram and the scene. render/ and
-// analysis consumers use this and never the simulation (design.md).
+// analysis consumers use this and never the simulation (ARCHITECTURE.md, io/).
 #include "io/FrameView.hpp"
 #include "io/H5Handle.hpp"
 #include "observe/FieldObserver.hpp"

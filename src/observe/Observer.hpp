@@ -1,6 +1,6 @@
 #pragma once
 // Observers read a const view of the simulation on a trigger and report named
-// results; they never change the state (design.md, HOOMD's Analyzer).
+// results; they never change the state (as HOOMD-blue's Analyzer).
 #include "sim/Simulation.hpp"
 
 #include <cstdint>

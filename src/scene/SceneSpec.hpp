@@ -1,6 +1,6 @@
 #pragma once
-// A scene as plain validated data (design.md: description apart from the
-// running Simulation). Units are SI throughout.
+// A scene as plain validated data (the description apart from the running
+// Simulation). Units are SI throughout.
 #include "contact/Registry.hpp"
 #include "core/Plane.hpp"
 #include "core/Vec3.hpp"
