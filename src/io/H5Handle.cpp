@@ -7,6 +7,10 @@
 namespace hf::h5 {
 namespace {
 constexpr unsigned kDeflate = 4; // gzip level: a good size/speed trade for doubles
+// Datasets up to this size are compact (stored in their object header; HDF5
+// allows up to 64 KiB there). 1,000 frames of one grain, each 9 chunked and
+// deflated datasets: 22 kB of file per frame.
+constexpr hsize_t kCompactBytes = 8192;
 
 Handle chunked_plist(const std::vector<hsize_t>& chunk) {
   Handle p(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create a dataset property list");
@@ -25,7 +29,11 @@ void write_fixed(hid_t parent, const std::string& name, hid_t type, const T* dat
   for (hsize_t d : dims)
     total *= d;
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "create a property list");
-  if (total > 0) {
+  if (total > 0 && total * sizeof(T) <= kCompactBytes) {
+    // Small: the values live in the dataset's header (no chunk index, no
+    // filter), which is most of what a chunked dataset of a few grains costs.
+    check(H5Pset_layout(plist.get(), H5D_COMPACT), "set the compact layout");
+  } else if (total > 0) {
     std::vector<hsize_t> chunk = dims;
     // Chunks of at most 64k rows; a chunk cannot be empty.
     chunk[0] = std::min<hsize_t>(std::max<hsize_t>(dims[0], 1), 65536);

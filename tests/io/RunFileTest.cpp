@@ -103,8 +103,10 @@ bool reads_whole(hid_t file, const std::string& path) {
 }
 
 // Runs ssh_quick with these --set values, killed by the shim at its K-th
-// pwrite; returns the wait status.
-int run_killed_at_write(const std::string& dir, long k, const std::vector<std::string>& sets) {
+// pwrite (never, for K = 0; then `count` receives the run's pwrites);
+// returns the wait status.
+int run_killed_at_write(const std::string& dir, long k, const std::vector<std::string>& sets,
+                        const std::string& count = "") {
   std::vector<std::string> args = {HEAPFLOW_BINARY, "run",       test::scene_path("ssh_quick"),
                                    "--quiet",       "--threads", "1",
                                    "--out",         dir};
@@ -115,6 +117,7 @@ int run_killed_at_write(const std::string& dir, long k, const std::vector<std::s
     const std::string at = std::to_string(k);
     setenv("LD_PRELOAD", KILL_AT_WRITE_LIBRARY, 1);
     setenv("HEAPFLOW_KILL_AT_PWRITE", at.c_str(), 1);
+    if (!count.empty()) setenv("HEAPFLOW_COUNT_PWRITES", count.c_str(), 1);
     setenv("ASAN_OPTIONS", "verify_asan_link_order=0", 1); // the shim comes first
     std::vector<char*> argv;
     for (auto& a : args)
@@ -187,15 +190,12 @@ TEST(RunFile, AResumedRunHoldsTheFramesAndRowsOfARunNeverKilled) {
   const std::string whole = "/tmp/hf_resume_whole", killed = "/tmp/hf_resume_killed";
   std::filesystem::remove_all(whole);
   std::filesystem::remove_all(killed);
-  std::string args;
-  for (const auto& set : sets)
-    args += " --set " + set;
-  const auto r = test::heapflow("run " + test::scene_path("ssh_quick") + " --quiet --threads 1 " +
-                                "--out " + whole + args);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  // The whole run makes 4,547 pwrites: killed at the 4,300th, after the
-  // checkpoint at 0.25 s and frames past it.
-  const int status = run_killed_at_write(killed, 4300, sets);
+  // The run never killed, through the shim so it counts its pwrites; then
+  // the same run killed at 95 % of them, past the checkpoint at 0.25 s.
+  const std::string count = whole + "/pwrites.txt";
+  ASSERT_EQ(run_killed_at_write(whole, 0, sets, count), 0);
+  const long total = std::stol(test::slurp(count));
+  const int status = run_killed_at_write(killed, total * 95 / 100, sets);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run was not killed (status " << status << ")";
   ASSERT_EQ(test::heapflow("recover " + killed).exit_code, 0);
   const hid_t partial = H5Fopen((killed + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);

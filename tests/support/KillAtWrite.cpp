@@ -2,8 +2,10 @@
 // with SIGKILL just before its K-th pwrite (K from HEAPFLOW_KILL_AT_PWRITE),
 // so a kill lands at a chosen point inside HDF5's flushes, where a timed
 // kill from outside almost never falls. Every pwrite of run.h5 and of its
-// undo log goes through here.
+// undo log goes through here. With HEAPFLOW_COUNT_PWRITES=FILE, a process
+// that exits writes its pwrite count to FILE (to place kills in a run).
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <dlfcn.h>
 #include <sys/types.h>
@@ -12,6 +14,16 @@
 namespace {
 long g_count = 0, g_kill_at = -1;
 using Pwrite = ssize_t (*)(int, const void*, size_t, off_t);
+
+struct CountAtExit {
+  ~CountAtExit() {
+    if (const char* path = std::getenv("HEAPFLOW_COUNT_PWRITES"))
+      if (std::FILE* f = std::fopen(path, "w")) {
+        std::fprintf(f, "%ld\n", g_count);
+        std::fclose(f);
+      }
+  }
+} g_count_at_exit;
 } // namespace
 
 extern "C" ssize_t pwrite64(int fd, const void* buf, size_t n, off_t at) {
