@@ -58,7 +58,8 @@ inline void check(herr_t status, const char* what) {
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);
 
-// A fixed-size dataset of doubles, shape dims, chunked and deflated.
+// A fixed-size dataset of doubles, shape dims: chunked and deflated, or
+// compact when at most 8 KiB.
 void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data,
                    const std::vector<hsize_t>& dims);
 void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data);
