@@ -21,6 +21,7 @@ endfunction()
 
 heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp unit/SceneReaderTest.cpp
               unit/HeapObserverTest.cpp unit/EffectSelectionTest.cpp unit/CoarseGrainTest.cpp
+              unit/FieldObserverTest.cpp
               unit/TimeStepTest.cpp unit/RowTestTest.cpp unit/PairGatherTest.cpp
               unit/VelocityVerletTest.cpp)
 heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace hf::ui {
@@ -107,7 +108,11 @@ void draw_controls(steer::Session& s, ControlState& state) {
   }
   if (ImGui::Button("Save snapshot")) state.save_snapshot = true;
   ImGui::Separator();
-  plot(s, "A_t [cm^2]", "heap_area_m2", 1e4, "cm^2");
+  // A_t as `analyse` fits it: from the coarse-grained fields when the scene
+  // has them, with the grain count (the second method) beside it.
+  const std::string area = s.heap_area_name();
+  plot(s, area == "heap_area_m2" ? "A_t [cm^2]" : "A_t fields [cm^2]", area, 1e4, "cm^2");
+  if (area != "heap_area_m2") plot(s, "A_t count [cm^2]", "heap_area_m2", 1e4, "cm^2");
   plot(s, "m_out [kg]", "m_out_kg", 1.0, "kg");
   plot(s, "Q_out [kg/s]", "q_out_kg_per_s", 1.0, "kg/s");
   if (ImGui::Button("Analyse growth")) {

@@ -37,7 +37,7 @@ const Image& SceneView::draw_scene(const steer::Session& s) {
 
 const Image& SceneView::draw_growth(const steer::Session& s) {
   Series area;
-  if (const Series* a = s.series("heap_area_m2")) area = *a;
+  if (const Series* a = s.series(s.heap_area_name())) area = *a;
   render::growth_figure(m_chart_canvas, area, s.growth().fit, "");
   m_chart.rgb = m_chart_canvas.rgb_top_down();
   m_chart.width = m_chart_canvas.width();

@@ -20,7 +20,7 @@ public:
   SceneView(int width, int height, int chart_width, int chart_height);
   // The grains coloured by the session's field, side view, lab frame.
   const Image& draw_scene(const steer::Session& s);
-  // A_t so far with the last growth fit (Fig. 2a's layout).
+  // A_t so far (the series `analyse` fits) with the last growth fit (Fig. 2a's layout).
   const Image& draw_growth(const steer::Session& s);
 
 private:

@@ -4,6 +4,7 @@
 #include "app/RunAnalysis.hpp"
 #include "core/Error.hpp"
 #include "io/RunReader.hpp"
+#include "observe/FieldObserver.hpp"
 #include "render/ColorMap.hpp"
 #include "render/Figures.hpp"
 #include "render/Movie.hpp"
@@ -160,7 +161,7 @@ nlohmann::json render_run(const RenderOptions& o) {
   if (o.plots) {
     const RunAnalysis a = o.analysis ? *o.analysis : analyze_run(run);
     // The series the growth fit used: the coarse-grained A_t when there is one.
-    const char* area = run.has_series("heap_area_cg_m2") ? "heap_area_cg_m2" : "heap_area_m2";
+    const char* area = heap_area_series(run.has_series("heap_area_cg_m2"));
     if (run.has_series(area)) {
       render::growth_figure(canvas, run.series(area), a.growth, out + "/growth.png");
       add_file(files, out + "/growth.png");

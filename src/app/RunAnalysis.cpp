@@ -4,6 +4,7 @@
 #include "analysis/Steady.hpp"
 #include "analysis/WaveSpeeds.hpp"
 #include "app/Summary.hpp"
+#include "observe/FieldObserver.hpp"
 
 #include <fmt/core.h>
 
@@ -153,7 +154,7 @@ RunAnalysis analyze_run(const RunReader& run) {
   const double length = channel_length(run);
   for (const char* name : {"heap_area_cg_m2", "heap_area_m2"}) {
     if (!run.has_series(name)) continue;
-    const bool primary = std::string(name) == (cg ? "heap_area_cg_m2" : "heap_area_m2");
+    const bool primary = std::string(name) == heap_area_series(cg);
     const char* key = primary ? "growth" : "growth_count";
     const Series a = run.series(name);
     try {
@@ -178,7 +179,7 @@ RunAnalysis analyze_run(const RunReader& run) {
   steady_json(run, st, out.steady_from_s, cg ? "flow_height_cg_m" : "flow_height_m",
               "flow_height_m");
   steady_json(run, st, out.steady_from_s, "q_out_kg_per_s", "q_out_kg_per_s");
-  steady_json(run, st, out.steady_from_s, cg ? "heap_area_cg_m2" : "heap_area_m2", "heap_area_m2");
+  steady_json(run, st, out.steady_from_s, heap_area_series(cg), "heap_area_m2");
   if (cg) {
     steady_json(run, st, out.steady_from_s, "phi_cg_residual_m", "surface_fit_residual_m");
     steady_json(run, st, out.steady_from_s, "heap_area_m2", "heap_area_count_m2");

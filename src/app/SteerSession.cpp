@@ -4,6 +4,7 @@
 #include "boundary/Hopper.hpp"
 #include "core/Error.hpp"
 #include "io/FrameView.hpp"
+#include "observe/FieldObserver.hpp"
 #include "scene/BuildChannel.hpp"
 
 #include <fmt/core.h>
@@ -123,10 +124,10 @@ void Session::apply(const Command& command) {
           m_range = c.range;
         } else if constexpr (std::is_same_v<T, AnalyseGrowth>) {
           m_growth = GrowthResult{};
-          const Series* a = series("heap_area_m2");
+          const Series* a = series(heap_area_name());
           m_growth.samples = a ? a->t.size() : 0;
           try {
-            if (!a) throw std::invalid_argument("no heap_area_m2 recorded");
+            if (!a) throw std::invalid_argument(fmt::format("no {} recorded", heap_area_name()));
             m_growth.fit = fit_growth(a->t, a->value);
           } catch (const std::exception& e) {
             m_growth.error = e.what();
@@ -134,6 +135,10 @@ void Session::apply(const Command& command) {
         }
       },
       command);
+}
+
+const char* Session::heap_area_name() const {
+  return heap_area_series(m_spec.observe.fields.has_value());
 }
 
 void Session::step_with_observers(std::int64_t steps) {

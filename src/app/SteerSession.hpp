@@ -88,6 +88,9 @@ public:
   const SeriesStore& series() const { return m_series; }
   const Series* series(const std::string& name) const;
   const GrowthResult& growth() const { return m_growth; }
+  // The series A_t is read from (and `analyse` fits): the coarse-grained
+  // heap_area_cg_m2 when the scene has [observe.fields], else the grain count.
+  const char* heap_area_name() const;
 
 private:
   void build();

@@ -1,6 +1,7 @@
 #include "observe/FieldObserver.hpp"
 
 #include "core/BinaryIO.hpp"
+#include "observe/ChannelNow.hpp"
 #include "observe/HeapSurfaces.hpp"
 
 #include <algorithm>
@@ -20,10 +21,10 @@ double area_above(const std::vector<double>& zi, double z_base, double dx) {
 }
 
 // The kernel and the mirror at the closed upstream end, for the observer
-// and the frames' snapshots alike.
-CgOptions cg_options(const FieldParams& p) {
+// and the frames' snapshots alike; averaged over the gap the channel has now.
+CgOptions cg_options(const FieldParams& p, const Simulation& sim) {
   CgOptions o;
-  o.gap = p.width;
+  o.gap = channel_gap_now(sim, p.width);
   o.kernel = LucyKernel2D::of_width(p.kernel_width);
   o.mirror_x = 0.0;
   return o;
@@ -45,7 +46,7 @@ std::vector<double> FieldObserver::columns() const {
 
 CgFields FieldObserver::fields(const Simulation& sim) const {
   const ParticleStore& s = sim.particles();
-  const CgOptions o = cg_options(m_p);
+  const CgOptions o = cg_options(m_p, sim);
   double z_top = m_p.z_base;
   for (std::size_t i = 0; i < s.size(); ++i)
     if (s.state[i] == ParticleState::free && s.x[i] < m_p.length) z_top = std::max(z_top, s.z[i]);
@@ -85,10 +86,10 @@ CgFields FieldObserver::averaged(CgFields f) const {
 }
 
 FieldObserver::Measure FieldObserver::measure(const Simulation& sim) const {
-  return measure_fields(averaged(fields(sim)));
+  return measure_fields(averaged(fields(sim)), channel_tilt_now(sim, m_p.tilt));
 }
 
-FieldObserver::Measure FieldObserver::measure_fields(const CgFields& f) const {
+FieldObserver::Measure FieldObserver::measure_fields(const CgFields& f, double tilt) const {
   const CgGrid& g = f.grid;
   const double v0 = m_p.static_speed * std::sqrt(m_p.g * m_p.diameter); // [m/s]
   const ColumnSurfaces c = find_surfaces(f, m_p.z_base, {v0, 0.5 * v0, 2.0 * v0});
@@ -131,7 +132,7 @@ FieldObserver::Measure FieldObserver::measure_fields(const CgFields& f) const {
       for (std::size_t k = 0; k < xs.size(); ++k)
         rss += std::pow(zs[k] - (icpt + slope * xs[k]), 2);
       m.residual = std::sqrt(rss / n);
-      m.phi_deg = (m_p.tilt + std::atan(-slope)) * 180.0 / std::numbers::pi;
+      m.phi_deg = (tilt + std::atan(-slope)) * 180.0 / std::numbers::pi;
     }
   }
   return m;
@@ -147,7 +148,7 @@ CgGrid snapshot_grid(const FieldParams& p) {
 }
 
 FieldSnapshot field_snapshot(const Simulation& sim, const FieldParams& p) {
-  const CgOptions o = cg_options(p);
+  const CgOptions o = cg_options(p, sim);
   FieldSnapshot out;
   out.grid = snapshot_grid(p);
   const CgGrid& g = out.grid;
@@ -175,7 +176,7 @@ void FieldObserver::observe(const Simulation& sim) {
     update_average(f);
     m_last_update = step;
   }
-  const Measure m = measure_fields(averaged(std::move(f)));
+  const Measure m = measure_fields(averaged(std::move(f)), channel_tilt_now(sim, m_p.tilt));
   const double t = sim.time();
   m_store.append("heap_area_cg_m2", t, m.area);
   m_store.append("heap_area_cg_half_m2", t, m.area_half);

@@ -21,6 +21,13 @@
 
 namespace hf {
 
+// The series A_t is read from, by analyze, render and the front end alike:
+// the coarse-grained one when a run records fields, else HeapObserver's
+// grain count (then the only method).
+inline const char* heap_area_series(bool has_fields) {
+  return has_fields ? "heap_area_cg_m2" : "heap_area_m2";
+}
+
 struct FieldParams {
   std::int64_t interval_steps = 1;
   double length = 0, width = 0;        // L, W [m]
@@ -77,9 +84,9 @@ private:
   // The fields with the averaged velocity in place of the instantaneous one.
   CgFields averaged(CgFields f) const;
   void update_average(const CgFields& f);
-  Measure measure_fields(const CgFields& f) const;
-  std::vector<double> m_rho, m_px, m_py, m_pz; // averages [kg/m^3], [kg/(m^2 s)]
-  std::int64_t m_last_update = -1;             // step of the averages' last update
+  Measure measure_fields(const CgFields& f, double tilt) const; // theta now [rad]
+  std::vector<double> m_rho, m_px, m_py, m_pz;                  // averages [kg/m^3], [kg/(m^2 s)]
+  std::int64_t m_last_update = -1;                              // step of the averages' last update
   FieldParams m_p;
   SeriesStore& m_store;
 };

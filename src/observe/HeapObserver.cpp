@@ -1,6 +1,7 @@
 #include "observe/HeapObserver.hpp"
 
 #include "core/BinaryIO.hpp"
+#include "observe/ChannelNow.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,25 +10,9 @@
 
 namespace hf {
 
-namespace {
-// The channel as it is now, not as the scene began it: the front end
-// (src/app/SteerSession) moves the side wall y = W and turns gravity,
-// g = |g| (sin theta, 0, -cos theta). Without gravity or a side wall the
-// scene's values stand.
-double gap_now(const Simulation& sim, double scene_width) {
-  for (const Plane& w : sim.walls())
-    if (w.name == "side_yW") return w.point.y();
-  return scene_width;
-}
-double tilt_now(const Simulation& sim, double scene_tilt) {
-  const Vec3& g = sim.gravity();
-  return g.squaredNorm() > 0 ? std::atan2(g.x(), -g.z()) : scene_tilt;
-}
-} // namespace
-
 HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
   const ParticleStore& s = sim.particles();
-  const double width = gap_now(sim, m_p.width), tilt = tilt_now(sim, m_p.tilt);
+  const double width = channel_gap_now(sim, m_p.width), tilt = channel_tilt_now(sim, m_p.tilt);
   const int nb = std::max(1, static_cast<int>(std::ceil(m_p.length / m_p.bin_width)));
   const double v_static = m_p.static_speed * std::sqrt(m_p.g * m_p.diameter); // [m/s]
   constexpr double none = -std::numeric_limits<double>::infinity();

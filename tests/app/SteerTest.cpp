@@ -120,6 +120,21 @@ TEST(Steer, AnalyseGrowthSaysWhyThereIsNoFitYet) {
   EXPECT_EQ(s.growth().samples, 1u);
 }
 
+// With [observe.fields] the front end plots and fits the coarse-grained A_t,
+// as `heapflow analyze` does; without, the grain count.
+TEST(Steer, AnalyseFitsTheFieldsAreaWhenTheSceneHasFields) {
+  EXPECT_STREQ(Session(scene()).heap_area_name(), "heap_area_m2");
+  Session s(scene(), {"observe.fields.every_s=0.005"});
+  EXPECT_STREQ(s.heap_area_name(), "heap_area_cg_m2");
+  s.apply(Step{2000});
+  s.advance();
+  const Series* cg = s.series("heap_area_cg_m2");
+  ASSERT_NE(cg, nullptr);
+  ASSERT_NE(cg->t.size(), s.series("heap_area_m2")->t.size()); // its own schedule
+  s.apply(AnalyseGrowth{});
+  EXPECT_EQ(s.growth().samples, cg->t.size());
+}
+
 TEST(SteerScript, ParsesEveryCommand) {
   const auto lines = parse_script("# a comment\n"
                                   "rate 30\n"

@@ -1,9 +1,12 @@
 #include "support/TestSupport.hpp"
 
+#include "contact/Registry.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -51,6 +54,24 @@ CommandResult command(const std::string& line) {
                   slurp(err)};
   std::filesystem::remove_all(dir);
   return r;
+}
+
+std::unique_ptr<Simulation> channel_simulation(ParticleStore grains, double theta_deg, double gap) {
+  SimulationSetup setup;
+  setup.particles = std::move(grains);
+  if (gap > 0) {
+    const double t = theta_deg * std::numbers::pi / 180;
+    setup.gravity = 9.81 * Vec3(std::sin(t), 0, -std::cos(t));
+    setup.walls.push_back(Plane{Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3::Zero(), "side_y0"});
+    setup.walls.push_back(Plane{Vec3(0, gap, 0), Vec3(0, -1, 0), Vec3::Zero(), "side_yW"});
+  }
+  setup.dt = 1e-6;
+  setup.skin = 1e-4;
+  ContactParameters cp;
+  cp.k_n = 1e3;
+  cp.zeta = 0.3;
+  setup.contact = make_contact_pass(ContactChoice{}, cp, false, false);
+  return std::make_unique<Simulation>(std::move(setup));
 }
 
 } // namespace hf::test

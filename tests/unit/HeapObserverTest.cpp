@@ -2,7 +2,7 @@
 // static wedge with a flat top of known slope, and a flowing layer of known
 // thickness above it.
 #include "observe/HeapObserver.hpp"
-#include "contact/Registry.hpp"
+#include "support/TestSupport.hpp"
 
 #include <gtest/gtest.h>
 
@@ -75,22 +75,10 @@ int build_state(ParticleStore& s) {
 // theta and side walls y = 0 and y = gap named as [channel] names them.
 std::unique_ptr<Simulation> make(int& static_grains, double first_vx = 0, bool channel = false,
                                  double gap = W) {
-  SimulationSetup setup;
-  static_grains = build_state(setup.particles);
-  setup.particles.vx[0] = first_vx;
-  if (channel) {
-    const double t = theta_deg * std::numbers::pi / 180;
-    setup.gravity = 9.81 * Vec3(std::sin(t), 0, -std::cos(t));
-    setup.walls.push_back(Plane{Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3::Zero(), "side_y0"});
-    setup.walls.push_back(Plane{Vec3(0, gap, 0), Vec3(0, -1, 0), Vec3::Zero(), "side_yW"});
-  }
-  setup.dt = 1e-6;
-  setup.skin = 1e-4;
-  ContactParameters cp;
-  cp.k_n = 1e3;
-  cp.zeta = 0.3;
-  setup.contact = make_contact_pass(ContactChoice{}, cp, false, false);
-  return std::make_unique<Simulation>(std::move(setup));
+  ParticleStore grains;
+  static_grains = build_state(grains);
+  grains.vx[0] = first_vx;
+  return test::channel_simulation(std::move(grains), theta_deg, channel ? gap : 0.0);
 }
 } // namespace
 
