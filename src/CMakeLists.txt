@@ -9,6 +9,7 @@ endfunction()
 
 heapflow_module(core
   SOURCES core/ParticleStore.cpp core/Sha256.cpp core/Log.cpp core/Subnormals.cpp
+          core/CoreShare.cpp
   PUBLIC_LIBS Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX OpenSSL::Crypto)
 heapflow_module(neighbor
   SOURCES neighbor/CellGrid.cpp neighbor/NeighborList.cpp

@@ -21,7 +21,7 @@ endfunction()
 
 heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp unit/SceneReaderTest.cpp
               unit/HeapObserverTest.cpp unit/EffectSelectionTest.cpp unit/CoarseGrainTest.cpp
-              unit/FieldObserverTest.cpp
+              unit/FieldObserverTest.cpp unit/CoreShareTest.cpp
               unit/TimeStepTest.cpp unit/RowTestTest.cpp unit/PairGatherTest.cpp
               unit/VelocityVerletTest.cpp)
 heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp
@@ -102,7 +102,7 @@ endif()
 # Hard case, a dense pile of 10,000 grains at rest for 2e5 steps: four tests
 # chained by fixtures (the pile pours for 1e5 steps; it settles; steps 0 to 1e5
 # at rest; steps 1e5 to 2e5, judged over all 2e5), each on both cores and each
-# under two minutes.
+# under two minutes alone (timeouts of 400 s: over 3x the longest, 121 s).
 add_executable(pile_tests physics/DensePileTest.cpp)
 target_link_libraries(pile_tests PRIVATE hf_app GTest::gtest GTest::gtest_main)
 target_compile_definitions(pile_tests PRIVATE ${HF_TEST_DEFS})
@@ -113,12 +113,12 @@ add_test(NAME HardCase.DensePileAtRestSteps0To1e5
 add_test(NAME HardCase.DensePileAtRestSteps1e5To2e5
          COMMAND pile_tests --gtest_filter=DensePile.AtRestSecondHalf)
 set_tests_properties(HardCase.DensePilePours PROPERTIES FIXTURES_SETUP dense_pile_poured
-                     PROCESSORS 2 TIMEOUT 300)
+                     PROCESSORS 2 TIMEOUT 400)
 set_tests_properties(HardCase.DensePileSettles PROPERTIES FIXTURES_REQUIRED dense_pile_poured
-                     FIXTURES_SETUP dense_pile PROCESSORS 2 TIMEOUT 300)
+                     FIXTURES_SETUP dense_pile PROCESSORS 2 TIMEOUT 400)
 set_tests_properties(HardCase.DensePileAtRestSteps0To1e5 PROPERTIES
                      FIXTURES_REQUIRED "dense_pile_poured;dense_pile"
-                     FIXTURES_SETUP dense_pile_half PROCESSORS 2 TIMEOUT 300)
+                     FIXTURES_SETUP dense_pile_half PROCESSORS 2 TIMEOUT 400)
 set_tests_properties(HardCase.DensePileAtRestSteps1e5To2e5 PROPERTIES
                      FIXTURES_REQUIRED "dense_pile_poured;dense_pile;dense_pile_half"
-                     PROCESSORS 2 TIMEOUT 300)
+                     PROCESSORS 2 TIMEOUT 400)

@@ -4,6 +4,7 @@
 #include "app/RenderCommand.hpp"
 #include "app/RunAnalysis.hpp"
 #include "app/RunCommand.hpp"
+#include "app/Summary.hpp"
 #include "core/Error.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/RunReader.hpp"
@@ -74,7 +75,7 @@ void write_report_page(const std::string& dir, const nlohmann::json& summary,
                   "<p><code>{}</code></p>\n<pre>{}</pre>\n",
                   html_escape(scene), summary.value("particles", 0), summary.value("steps", 0),
                   summary.value("simulated_time_s", 0.0), summary.value("wall_seconds", 0.0),
-                  summary.value("threads", 0), summary.value("particle_steps_per_second", 0.0),
+                  threads_used(summary), summary.value("particle_steps_per_second", 0.0),
                   html_escape(command), rows, figures,
                   html_escape(summary.value("scene_file", std::string())),
                   html_escape(scene_text)) +

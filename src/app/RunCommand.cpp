@@ -4,6 +4,7 @@
 #include "app/ObserverFactory.hpp"
 #include "app/Progress.hpp"
 #include "app/Summary.hpp"
+#include "core/CoreShare.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "io/Checkpoint.hpp"
@@ -16,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -62,6 +64,12 @@ nlohmann::json run_scene(const RunOptions& options) {
     if (o.steps == 0) o.steps = resume->total_steps;
   }
   if (o.threads > 0) omp_set_num_threads(o.threads);
+  // Left to choose (no --threads, no OMP_NUM_THREADS), the run uses the
+  // cores other processes leave idle, re-read every second (core/CoreShare).
+  const int cores = omp_get_max_threads();
+  std::optional<CoreShare> share;
+  if (o.threads == 0 && !std::getenv("OMP_NUM_THREADS")) share.emplace(cores);
+  int fewest_threads = cores;
   const SceneSpec spec = resume ? resumed_scene(*resume) : load_scene(o.scene, o.sets);
   BuiltScene built = build(spec);
   Simulation& sim = *built.sim;
@@ -156,6 +164,11 @@ nlohmann::json run_scene(const RunOptions& options) {
     std::int64_t until = std::min({total, done + progress_chunk, next_checkpoint});
     for (auto d : next_due)
       until = std::min(until, std::max(d, done + 1));
+    if (share) {
+      const int t = share->threads();
+      omp_set_num_threads(t);
+      fewest_threads = std::min(fewest_threads, t);
+    }
     sim.step(until - done);
     done = until;
     if (const std::int64_t bad = sim.first_nonfinite(); bad >= 0) {
@@ -217,7 +230,9 @@ nlohmann::json run_scene(const RunOptions& options) {
   j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(sim.particles().size()) *
                                                   static_cast<double>(done - start_step) / wall
                                             : 0.0;
-  j["threads"] = omp_get_max_threads();
+  j["threads"] = cores;
+  // Below `threads` when other processes kept cores busy (core/CoreShare).
+  j["threads_fewest"] = fewest_threads;
   j["neighbor_rebuilds"] = sim.rebuild_count();
   j["contact_law"] = sim.contact().law_name();
   j["memory_bytes"] = sim.memory_bytes();

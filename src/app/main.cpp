@@ -7,6 +7,7 @@
 #include "app/RunCommand.hpp"
 #include "app/SeriesCommand.hpp"
 #include "app/StudyCommand.hpp"
+#include "app/Summary.hpp"
 #include "app/SweepCommand.hpp"
 #include "core/Error.hpp"
 #include "io/RunReader.hpp"
@@ -54,7 +55,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out, "Output directory (default: runs/<scene name>)");
   run_cmd->add_option("--set", run.sets, "Override a scene key, e.g. --set contact.mu=0.3")
       ->type_name("KEY=VALUE");
-  run_cmd->add_option("--threads", run.threads, "OpenMP threads (default: all cores)")
+  run_cmd
+      ->add_option(
+          "--threads", run.threads,
+          "OpenMP threads (default: the cores other processes leave idle, re-read every second)")
       ->check(CLI::Range(1, 1024));
   run_cmd->add_option("--steps", run.steps, "Run this many steps instead of time.duration")
       ->check(CLI::PositiveNumber);
@@ -106,7 +110,10 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--out", demo.out, "Output directory (default out)");
   demo_cmd->add_option("--scene", demo.scene, "Another scene instead of ssh_quick")
       ->check(CLI::ExistingFile);
-  demo_cmd->add_option("--threads", demo.threads, "OpenMP threads (default: all cores)")
+  demo_cmd
+      ->add_option(
+          "--threads", demo.threads,
+          "OpenMP threads (default: the cores other processes leave idle, re-read every second)")
       ->check(CLI::Range(1, 1024));
   demo_cmd->add_flag("--no-movie", demo_no_movie, "Skip the movie");
 
@@ -228,7 +235,7 @@ int main(int argc, char** argv) {
                  "summary: {}/summary.json\n",
                  summary["scene"].get<std::string>(), summary["particles"].get<std::size_t>(),
                  summary["steps"].get<std::int64_t>(), summary["wall_seconds"].get<double>(),
-                 summary["particle_steps_per_second"].get<double>(), summary["threads"].get<int>(),
+                 summary["particle_steps_per_second"].get<double>(), hf::threads_used(summary),
                  run.resume.empty() ? run.out : run.resume);
     } else if (*render_cmd) {
       if (!size.empty()) {

@@ -1,6 +1,9 @@
 #include "support/TestSupport.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
 
 namespace hf {
 
@@ -41,6 +44,27 @@ TEST(ThreadCount, ChannelWithHopperAndOutletIsBitIdenticalForOneAndTwoThreads) {
   // by column in one order, whichever thread takes a column.
   EXPECT_TRUE(one["observables"].contains("heap_area_cg_final_m2"));
   EXPECT_EQ(one["observables"].dump(), two["observables"].dump());
+}
+
+} // namespace hf
+
+namespace hf {
+
+// A run left to choose its threads changes their number between steps when
+// the machine's load changes (core/CoreShare): 1 and 2 threads taking turns
+// every 250 steps must give the state of one thread throughout.
+TEST(ThreadCount, ChangingTheThreadCountBetweenStepsChangesNoBit) {
+  auto run = [](bool alternate) {
+    BuiltScene b = test::build_scene("ssh_quick", {"time.duration=0.3"});
+    Simulation& sim = *b.sim;
+    for (int chunk = 0; sim.step_count() < b.derived.steps; ++chunk) {
+      omp_set_num_threads(alternate && chunk % 2 ? 2 : 1);
+      sim.step(std::min<std::int64_t>(250, b.derived.steps - sim.step_count()));
+    }
+    EXPECT_GT(sim.particles().size(), 1024u) << "too few grains to run on two threads";
+    return sim.state_sha256();
+  };
+  EXPECT_EQ(run(true), run(false));
 }
 
 } // namespace hf

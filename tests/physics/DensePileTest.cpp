@@ -5,7 +5,9 @@
 // state; DensePile.AtRestFirstHalf continues from it for 1e5 steps and saves
 // its state and energies; DensePile.AtRestSecondHalf runs the other 1e5 steps
 // and judges the whole 2e5. All run on 2 threads (PROCESSORS 2 in
-// tests/CMakeLists.txt).
+// tests/CMakeLists.txt), or on one while another process keeps a core busy
+// (core/CoreShare, as `heapflow run` does): 2 spinning threads beside a busy
+// process run 3-4 times slower than alone, past the tests' timeouts.
 //
 // Bounds, from the pile's own energy scale: its potential energy above the
 // floor is about N m g H/2 = 1e4 x 1.3e-6 kg x 9.81 m/s^2 x 10 mm = 1.3e-3 J.
@@ -21,6 +23,7 @@
 //   summed: 155,000 under one order, 215,000 under another (docs/hard-cases.md).
 //   So the settling may take up to 3e5 steps in all (0.43 s): a budget of run
 //   time, not a bound on the physics, which the bounds above are.
+#include "core/CoreShare.hpp"
 #include "scene/Build.hpp"
 #include "scene/SceneSpec.hpp"
 
@@ -57,6 +60,13 @@ double kinetic(const ParticleStore& s) { // translation + rotation [J]
   return ke;
 }
 
+// n steps on the cores other processes leave idle (of 2).
+void step_sharing(Simulation& sim, std::int64_t n) {
+  static CoreShare share(2);
+  omp_set_num_threads(share.threads());
+  sim.step(n);
+}
+
 // The pile resumed from a state an earlier test saved.
 BuiltScene resumed_pile(const char* state) {
   BuiltScene b = pile();
@@ -73,7 +83,7 @@ TEST(DensePile, Pours) {
   Simulation& sim = *b.sim;
   ASSERT_EQ(sim.particles().size(), 10000u);
   while (sim.step_count() < kPourSteps) {
-    sim.step(5000);
+    step_sharing(sim, 5000);
     ASSERT_LT(sim.first_nonfinite(), 0) << "NaN at step " << sim.step_count();
     std::printf("step %lld: kinetic energy %.3e J\n", static_cast<long long>(sim.step_count()),
                 kinetic(sim.particles()));
@@ -93,7 +103,7 @@ TEST(DensePile, Settles) {
   int quiet = 0; // checks in a row below the settled bound
   // At most kSettleCap steps in all (see the top).
   while (sim.step_count() < kSettleCap && quiet < kSettledChecks) {
-    sim.step(5000);
+    step_sharing(sim, 5000);
     ke = kinetic(sim.particles());
     quiet = ke < kSettledKe ? quiet + 1 : 0;
     std::printf("step %lld: kinetic energy %.3e J\n", static_cast<long long>(sim.step_count()), ke);
@@ -119,7 +129,7 @@ const char* const kHalfSeries = "/tmp/hf_dense_pile_half.ke";
 // steps to ke; each must be finite and below the at-rest bound.
 void stay_at_rest(Simulation& sim, std::int64_t steps, std::vector<double>& ke) {
   for (std::int64_t done = 0; done < steps; done += kCheckEvery) {
-    sim.step(kCheckEvery);
+    step_sharing(sim, kCheckEvery);
     ASSERT_LT(sim.first_nonfinite(), 0) << "NaN at step " << sim.step_count();
     ke.push_back(kinetic(sim.particles()));
     ASSERT_LT(ke.back(), kAtRestKe)
