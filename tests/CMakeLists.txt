@@ -94,9 +94,25 @@ if(HEAPFLOW_HAVE_UI)
                    --size 800 --threads 1 --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/smoke.script
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(UI.SmokeUnderXvfb PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
-  add_test(NAME UI.SaysSoWithoutADisplay COMMAND $<TARGET_FILE:heapflow-ui>)
-  set_tests_properties(UI.SaysSoWithoutADisplay PROPERTIES ENVIRONMENT "DISPLAY=;WAYLAND_DISPLAY="
-                       PASS_REGULAR_EXPRESSION "no display.*heapflow run, heapflow render")
+  # Exit codes as README's table gives them, checked with the output
+  # (tests/expect_exit.sh): 2 without a display and for a refused value, 1
+  # for a screenshot unlike its baseline.
+  set(expect_exit ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
+  set(ui_xvfb ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:heapflow-ui>
+      ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml --size 800 --threads 1)
+  add_test(NAME UI.SaysSoWithoutADisplay
+           COMMAND ${expect_exit} 2 "no display.*heapflow run, heapflow render"
+                   $<TARGET_FILE:heapflow-ui>)
+  set_tests_properties(UI.SaysSoWithoutADisplay PROPERTIES ENVIRONMENT "DISPLAY=;WAYLAND_DISPLAY=")
+  add_test(NAME UI.ARefusedScriptValueIsExit2
+           COMMAND ${expect_exit} 2 "refused.script:5: .*allowed 0 to 80"
+                   ${ui_xvfb} --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/refused.script)
+  add_test(NAME UI.AScreenshotUnlikeItsBaselineIsExit1
+           COMMAND ${expect_exit} 1 "error [0-9.]+ \\(tolerance 0.500\\)"
+                   ${ui_xvfb} --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/mismatch.script
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(UI.ARefusedScriptValueIsExit2 UI.AScreenshotUnlikeItsBaselineIsExit1
+                       PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
 
 # Hard case, a dense pile of 10,000 grains at rest for 2e5 steps: four tests

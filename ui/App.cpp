@@ -3,6 +3,7 @@
 #include "Controls.hpp"
 #include "GlWindow.hpp"
 #include "SceneView.hpp"
+#include "core/Error.hpp"
 #include "render/ImageCompare.hpp"
 
 #include <imgui.h>
@@ -90,7 +91,7 @@ public:
     int status = 0;
     for (const auto& line : m_o.script) {
       if (const auto* c = std::get_if<steer::Command>(&line.action)) {
-        m_session.apply(*c); // a refused command stops the script (InputError)
+        apply_line(*c, line.line); // a refused command stops the script
         if (std::holds_alternative<steer::AnalyseGrowth>(*c)) m_state.growth_changed = true;
         if (std::holds_alternative<steer::Reset>(*c)) sync(m_session, m_state);
         sync_widgets_to(*c);
@@ -113,6 +114,15 @@ public:
     }
     report(seconds(start, Clock::now()));
     return status;
+  }
+
+  // A refused command stops the script with InputError "FILE:LINE: why".
+  void apply_line(const steer::Command& c, int line) {
+    try {
+      m_session.apply(c);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}:{}: {}", m_o.script_file, line, e.what()));
+    }
   }
 
   void screenshot(const std::string& path) {

@@ -55,14 +55,18 @@ int main(int argc, char** argv) {
     }
     if (!script.empty()) {
       o.script = hf::steer::read_script(script);
+      o.script_file = script;
       o.scripted = true;
     }
     return hf::ui::run_app(o);
-  } catch (const hf::InputError& e) {
+  } catch (const hf::InputError& e) { // the exit codes of heapflow's (README)
     fmt::print(stderr, "heapflow-ui: {}\n", e.what());
     return 2;
+  } catch (const hf::RunError& e) {
+    fmt::print(stderr, "heapflow-ui: {}\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     fmt::print(stderr, "heapflow-ui: {}\n", e.what());
-    return 1;
+    return 4;
   }
 }
