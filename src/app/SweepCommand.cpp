@@ -110,6 +110,27 @@ nlohmann::json row_of(const std::string& dir, const std::vector<std::string>& se
   return row;
 }
 
+nlohmann::json failed_row(const std::string& dir, const std::vector<std::string>& sets,
+                          const std::string& why) {
+  nlohmann::json row;
+  row["dir"] = dir;
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    row["set"][s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  row["failed"] = true;
+  row["error"] = why;
+  return row;
+}
+
+// A CSV field as RFC 4180 quotes one: in double quotes, its quotes doubled.
+std::string csv_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return out + "\"";
+}
+
 bool usable(const nlohmann::json& r, std::initializer_list<const char*> keys) {
   for (const char* k : keys)
     if (!r.contains(k) || !r[k].is_number()) return false;
@@ -210,6 +231,27 @@ nlohmann::json run_sweep(const SweepOptions& o) {
   return j;
 }
 
+// Runs (unless it has its analysis already) and analyses one run of the sweep.
+nlohmann::json run_or_reuse(const std::string& dir, const SweepRun& run, const SweepOptions& o,
+                            int rank, std::size_t i, std::size_t count) {
+  if (!fs::exists(fs::path(dir) / "analysis.json")) {
+    if (!o.quiet) fmt::print("sweep [rank {}]: run {}/{}: {}\n", rank, i + 1, count, dir);
+    std::fflush(stdout);
+    RunOptions ro;
+    ro.scene = run.scene;
+    ro.out = dir;
+    ro.sets = run.sets;
+    ro.threads = o.threads;
+    ro.progress = false;
+    run_scene(ro);
+    analyze_dir(dir);
+  } else if (!o.quiet) {
+    fmt::print("sweep [rank {}]: run {}/{} done before: {}\n", rank, i + 1, count, dir);
+  }
+  std::ifstream in(fs::path(dir) / "analysis.json");
+  return row_of(dir, run.swept, nlohmann::json::parse(in));
+}
+
 nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<SweepRun>& runs,
                               const std::vector<std::string>& keys, const SweepOptions& o) {
   Mpi mpi;
@@ -221,24 +263,16 @@ nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<Swee
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (int(i % std::size_t(mpi.size)) != mpi.rank) continue;
     const std::string dir = (fs::path(out_dir) / run_name(i, runs[i].swept)).string();
-    const bool done = fs::exists(fs::path(dir) / "analysis.json");
-    if (!done) {
-      if (!o.quiet)
-        fmt::print("sweep [rank {}]: run {}/{}: {}\n", mpi.rank, i + 1, runs.size(), dir);
-      std::fflush(stdout);
-      RunOptions ro;
-      ro.scene = runs[i].scene;
-      ro.out = dir;
-      ro.sets = runs[i].sets;
-      ro.threads = o.threads;
-      ro.progress = false;
-      run_scene(ro);
-      analyze_dir(dir);
-    } else if (!o.quiet) {
-      fmt::print("sweep [rank {}]: run {}/{} done before: {}\n", mpi.rank, i + 1, runs.size(), dir);
+    nlohmann::json row;
+    // A run that fails is recorded with its reason and the others go on:
+    // every rank must reach the gather, or the others wait there for ever.
+    try {
+      row = run_or_reuse(dir, runs[i], o, mpi.rank, i, runs.size());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "sweep [rank {}]: run {}/{} failed: {}\n", mpi.rank, i + 1, runs.size(),
+                 e.what());
+      row = failed_row(dir, runs[i].swept, e.what());
     }
-    std::ifstream in(fs::path(dir) / "analysis.json");
-    auto row = row_of(dir, runs[i].swept, nlohmann::json::parse(in));
     row["index"] = i;
     row["scene"] = runs[i].scene;
     mine.push_back(row);
@@ -253,7 +287,10 @@ nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<Swee
   nlohmann::json out;
   out["keys"] = keys;
   out["ranks"] = mpi.size;
+  out["dir"] = out_dir;
   out["runs"] = rows;
+  out["failed_runs"] = std::count_if(
+      rows.begin(), rows.end(), [](const nlohmann::json& r) { return r.value("failed", false); });
   // The paper's relations: tan(phi_inf) = mu_i + mu_w h / W, gamma against h.
   std::vector<double> hw, tp, hs, gs;
   for (const auto& r : rows) {
@@ -289,7 +326,7 @@ nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<Swee
     std::ostringstream csv;
     for (const auto& k : keys)
       csv << k << ",";
-    csv << "tau_s,phi_inf_deg,flow_height_m,gamma_per_s,growth_r2,dir\n";
+    csv << "tau_s,phi_inf_deg,flow_height_m,gamma_per_s,growth_r2,dir,error\n";
     auto cell = [](const nlohmann::json& r, const char* k) {
       return r.contains(k) && r[k].is_number() ? fmt::format("{:.6g}", r[k].get<double>())
                                                : std::string();
@@ -299,7 +336,9 @@ nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<Swee
         csv << (r.contains("set") ? r["set"].value(k, std::string()) : std::string()) << ",";
       csv << cell(r, "tau_s") << "," << cell(r, "phi_inf_deg") << "," << cell(r, "flow_height_m")
           << "," << cell(r, "gamma_per_s") << "," << cell(r, "growth_r2") << ","
-          << r["dir"].get<std::string>() << "\n";
+          << r["dir"].get<std::string>() << ","
+          << (r.contains("error") ? csv_quoted(r["error"].get<std::string>()) : std::string())
+          << "\n";
     }
     write_file_atomically(out_dir + "/sweep.csv", csv.str(), "the sweep table");
   }

@@ -267,6 +267,10 @@ int main(int argc, char** argv) {
     } else if (*sweep_cmd) {
       const auto j = hf::run_sweep(sweep);
       if (!j.empty()) std::cout << j["fits"].dump(2) << "\n";
+      if (!j.empty() && j.value("failed_runs", 0) > 0) // exit 3, after the others finished
+        throw hf::RunError(fmt::format(
+            "sweep: {} of {} runs failed; their reasons are in {}/sweep.json",
+            j["failed_runs"].get<int>(), j["runs"].size(), j["dir"].get<std::string>()));
     } else if (*repro_cmd) {
       const auto j = hf::run_reproduce(repro);
       if (!j.empty()) {

@@ -70,3 +70,42 @@ TEST(Sweep, TwoMpiRanksShareTheRunsAndRank0CollectsThem) {
 }
 
 } // namespace
+
+namespace {
+
+// One run of four fails (its folder is taken by a file, so it cannot write
+// there), on rank 1: the other three finish, sweep.json and sweep.csv record
+// the failure with its reason, and the exit status is 3. Before, the failing
+// rank skipped the gather and rank 0 waited in it for ever.
+TEST(Sweep, AFailingRunIsRecordedAndTheOtherRanksFinish) {
+  const std::string out = "/tmp/hf_sweep_mpi_fail";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  // Run 2 of 4 (index 1, rank 1 of 2): Q_in 15, W 0.03.
+  const std::string taken = out + "/run_001_rate_per_mm=15_width=0.03";
+  std::ofstream(taken) << "not a folder\n";
+  const std::string cmd = "timeout 300 mpirun --allow-run-as-root --oversubscribe -n 2 " +
+                          std::string(HEAPFLOW_BINARY) + " sweep " + kSweep + " --out " + out +
+                          " --threads 1";
+  const auto r = hf::test::command(cmd);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("run 2/4 failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 of 4 runs failed"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(hf::test::slurp(out + "/sweep.json"));
+  ASSERT_EQ(j["runs"].size(), 4u);
+  EXPECT_EQ(j["failed_runs"], 1);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& row = j["runs"][i];
+    EXPECT_EQ(row.value("failed", false), i == 1) << row.dump();
+    if (i == 1) {
+      EXPECT_FALSE(row.value("error", std::string()).empty()) << row.dump();
+    } else {
+      EXPECT_TRUE(fs::exists(row["dir"].get<std::string>() + "/analysis.json"));
+    }
+  }
+  const auto csv = hf::test::slurp(out + "/sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
+  EXPECT_NE(csv.find(taken + ",\""), std::string::npos) << csv; // the reason, quoted
+}
+
+} // namespace
