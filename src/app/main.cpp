@@ -60,6 +60,12 @@ int main(int argc, char** argv) {
           "--threads", run.threads,
           "OpenMP threads (default: the cores other processes leave idle, re-read every second)")
       ->check(CLI::Range(1, 1024));
+  double max_memory_gb = 0;
+  run_cmd
+      ->add_option("--max-memory", max_memory_gb,
+                   "Refuse a scene whose grains would need more than this many GB (default: the "
+                   "machine's memory; 600 bytes a grain)")
+      ->check(CLI::PositiveNumber);
   run_cmd->add_option("--steps", run.steps, "Run this many steps instead of time.duration")
       ->check(CLI::PositiveNumber);
   bool quiet = false;
@@ -225,6 +231,7 @@ int main(int argc, char** argv) {
         return 0;
       }
       if (jobs > 0) throw hf::InputError("run --jobs: only with --seeds");
+      if (max_memory_gb > 0) hf::set_memory_limit(max_memory_gb * 1e9);
       if (run.render_every > 0)
         run.on_frame =
             hf::snapshot_writer(run.resume.empty() ? run.out : run.resume,

@@ -12,33 +12,39 @@ void CellGrid::bin(const ParticleStore& s, double cell_size, const PeriodicBox& 
   const bool periodic[3] = {box.periodic_x, box.periodic_y, false};
   const double plo[3] = {box.x_lo, box.y_lo, 0};
   const double phi[3] = {box.x_hi, box.y_hi, 0};
-  // At most about 8 cells per particle: a few grains far from the rest (a gas,
-  // a grain leaving the channel) must not make the grid huge.
-  const double max_cells = 8.0 * static_cast<double>(std::max<std::size_t>(n, 64));
-  double edge = cell_size;
-  for (int attempt = 0; attempt < 64; ++attempt) {
-    double cells = 1;
-    for (int d = 0; d < 3; ++d) {
-      double lo = plo[d], hi = phi[d];
-      if (!periodic[d]) {
-        lo = std::numeric_limits<double>::max();
-        hi = std::numeric_limits<double>::lowest();
-        for (double c : *coord[d]) {
-          lo = std::min(lo, c);
-          hi = std::max(hi, c);
-        }
-        if (n == 0) lo = hi = 0;
-      }
-      const double extent = std::max(hi - lo, 0.0);
-      int k = periodic[d] ? std::max(1, static_cast<int>(std::floor(extent / edge)))
-                          : static_cast<int>(std::floor(extent / edge)) + 1;
-      m_dims[d] = k;
-      m_lo[d] = lo;
-      m_inv_edge[d] = periodic[d] ? k / extent : 1.0 / edge;
-      cells *= k;
+  // The extent along each axis, over the finite coordinates only (a grain
+  // gone non-finite is binned in a corner cell; the run's NaN guard stops it).
+  double lo[3], extent[3];
+  for (int d = 0; d < 3; ++d) {
+    double a = plo[d], b = phi[d];
+    if (!periodic[d]) {
+      a = std::numeric_limits<double>::max();
+      b = std::numeric_limits<double>::lowest();
+      for (double c : *coord[d])
+        if (std::isfinite(c)) a = std::min(a, c), b = std::max(b, c);
+      if (a > b) a = b = 0; // no finite coordinate
     }
-    if (cells <= max_cells) break;
+    lo[d] = a;
+    extent[d] = std::max(b - a, 0.0);
+  }
+  // At most about 8 cells per particle: a few grains far from the rest (a gas,
+  // a grain leaving the channel, a scene value of 1e19 m) must not make the
+  // grid huge. The edge grows by 1.5 until the cells fit, counted in double so
+  // that no count overflows an int; it ends, since an edge past every extent
+  // leaves one cell per axis.
+  const double max_cells = 8.0 * static_cast<double>(std::max<std::size_t>(n, 64));
+  auto cells_along = [&](int d, double edge) {
+    const double k = std::floor(extent[d] / edge);
+    return periodic[d] ? std::max(1.0, k) : k + 1;
+  };
+  double edge = cell_size;
+  while (cells_along(0, edge) * cells_along(1, edge) * cells_along(2, edge) > max_cells)
     edge *= 1.5;
+  for (int d = 0; d < 3; ++d) {
+    const int k = static_cast<int>(cells_along(d, edge));
+    m_dims[d] = k;
+    m_lo[d] = lo[d];
+    m_inv_edge[d] = periodic[d] ? k / extent[d] : 1.0 / edge;
   }
   const std::size_t ncells = static_cast<std::size_t>(m_dims[0]) * m_dims[1] * m_dims[2];
   m_cell_of.resize(n);
@@ -46,8 +52,10 @@ void CellGrid::bin(const ParticleStore& s, double cell_size, const PeriodicBox& 
   for (std::size_t i = 0; i < n; ++i) {
     int c[3];
     for (int d = 0; d < 3; ++d) {
-      c[d] = static_cast<int>(((*coord[d])[i] - m_lo[d]) * m_inv_edge[d]);
-      c[d] = std::clamp(c[d], 0, m_dims[d] - 1);
+      // Clamped in double: a coordinate beyond the grid, or not finite, must
+      // not reach the int conversion (undefined behaviour out of range).
+      const double at = ((*coord[d])[i] - m_lo[d]) * m_inv_edge[d];
+      c[d] = std::isfinite(at) ? static_cast<int>(std::clamp(at, 0.0, double(m_dims[d] - 1))) : 0;
     }
     m_cell_of[i] = cell_index(c[0], c[1], c[2]);
   }

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <unistd.h>
 
 namespace hf {
 namespace {
@@ -74,7 +75,45 @@ void check_inside_walls(const SceneSpec& s, const std::vector<Plane>& walls,
 
 } // namespace
 
+namespace {
+double g_memory_limit = 0; // [bytes], 0: the machine's memory
+
+// The grains a scene starts with, and the key that asks for most of them.
+void check_memory(const SceneSpec& s) {
+  double grains = double(s.particles.size()), most = grains;
+  std::string key = "particles";
+  for (std::size_t k = 0; k < s.fills.size(); ++k) {
+    grains += double(s.fills[k].count);
+    if (double(s.fills[k].count) > most)
+      most = double(s.fills[k].count), key = fmt::format("fill[{}].count", k);
+  }
+  if (s.rough_base && s.channel) {
+    const RoughBaseSpec& b = *s.rough_base;
+    const double n =
+        b.coverage * b.length * s.channel->width / (std::numbers::pi * b.radius * b.radius);
+    grains += n;
+    if (n > most) key = "rough_base.radius";
+  }
+  const double need = grains * kBytesPerGrain, limit = memory_limit();
+  if (need > limit)
+    throw InputError(fmt::format("{}: {}: the scene's {:.3g} grains need about {:.3g} GB "
+                                 "({:.0f} bytes each), more than the {:.3g} GB allowed (the "
+                                 "machine's memory, or --max-memory)",
+                                 s.file, key, grains, need / 1e9, kBytesPerGrain, limit / 1e9));
+}
+} // namespace
+
+double memory_limit() {
+  if (g_memory_limit > 0) return g_memory_limit;
+  return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+}
+
+void set_memory_limit(double bytes) {
+  g_memory_limit = bytes;
+}
+
 BuiltScene build(const SceneSpec& s) {
+  check_memory(s);
   SimulationSetup setup;
   ParticleStore& store = setup.particles;
   for (std::size_t k = 0; k < s.particles.size(); ++k) {
@@ -186,9 +225,21 @@ BuiltScene build(const SceneSpec& s) {
     }
   }
   d.dt = choose_time_step(d.t_c, s.time_step, s.file.c_str());
-  d.steps =
-      s.steps > 0 ? s.steps : static_cast<std::int64_t>(std::ceil(s.duration / d.dt * (1 - 1e-12)));
+  // Steps and skin, bounded before they size anything (docs/scene-format.md,
+  // "Limits"): a count past 1e12 steps is years on 2 cores and near the
+  // int64 conversion's edge; a skin over 4 largest diameters lists nearly
+  // every grain as every other's neighbour (skin = 0.5 m hung a bed).
+  const double steps = s.steps > 0 ? double(s.steps) : std::ceil(s.duration / d.dt * (1 - 1e-12));
+  if (!(steps <= 1e12))
+    throw InputError(fmt::format("{}: time.duration: {:.4g} s is {:.3g} steps of {:.4g} s, at most "
+                                 "1e12",
+                                 s.file, s.duration, steps, d.dt));
+  d.steps = static_cast<std::int64_t>(steps);
   d.skin = s.skin ? *s.skin : 0.15 * 2.0 * r_mean;
+  if (d.skin > 8.0 * d.r_max)
+    throw InputError(fmt::format("{}: neighbor.skin: {:.4g} m is more than 4 largest diameters "
+                                 "({:.4g} m); use about 0.1 to 0.3 diameters",
+                                 s.file, d.skin, 8.0 * d.r_max));
 
   setup.box.periodic_x = s.periodic_x;
   setup.box.periodic_y = s.periodic_y;

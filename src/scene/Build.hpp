@@ -28,7 +28,16 @@ struct BuiltScene {
 };
 
 // Generates the particles (seeded), resolves the contact law and time step,
-// and makes the Simulation. Throws InputError for scenes that cannot run.
+// and makes the Simulation. Throws InputError for scenes that cannot run,
+// among them one whose grains at the start would need more memory than
+// memory_limit() (estimated at kBytesPerGrain each, before allocating).
 BuiltScene build(const SceneSpec& spec);
+
+// Measured 490-494 bytes a grain on the benchmark scenes
+// (docs/performance.md); with the neighbour lists' slack, 600.
+inline constexpr double kBytesPerGrain = 600;
+// The machine's physical memory unless set (`heapflow run --max-memory`) [bytes].
+double memory_limit();
+void set_memory_limit(double bytes);
 
 } // namespace hf

@@ -15,6 +15,45 @@ namespace hf {
 namespace {
 
 constexpr std::int64_t kMaxCount = 100'000'000;
+// What a scene may imply, whatever its values (docs/scene-format.md,
+// "Limits"): far past what 2 cores run, so that a typo (radius = 1e-308,
+// width = 2e5) is a one-line error, not an exhausted memory or an int
+// overflow. At about 500 bytes a grain, 1e8 grains are 50 GB.
+// A grain's radius: from a micron to 10 m (sand to boulders); below, a
+// grain's mass underflows the contact laws (radius = 1e-308 crashed a run).
+const Range kRadius{1e-6, 10.0, false, false}; // [m]
+constexpr double kMaxGrains = 1e8;             // grains of the rough base, grains/s from a hopper
+constexpr double kMaxGridCells = 1e8;          // cells of the hopper's overlap grid
+constexpr double kMaxObserverBins = 1e6;       // bins of the heap observer along one axis
+
+void check_limit(const TomlReader& t, std::string_view key, double amount, double limit,
+                 const std::string& what);
+
+// The heap observer's grids, with its defaults in grain diameters d
+// (app/ObserverFactory.cpp: bins 2 d, slices d / 2, the profile 30 d high).
+void check_heap_bins(const TomlReader& t, const HeapObserveSpec& h, const SceneSpec& s) {
+  const double d0 = s.hopper ? 2 * s.hopper->radius
+                             : (s.rough_base ? 2 * s.rough_base->radius : 0.0),
+               d = d0 > 0 ? d0 : 1e-3; // [m]
+  const double bin = h.bin_width > 0 ? h.bin_width : 2 * d;
+  const double slice = h.slice > 0 ? h.slice : 0.5 * d;
+  const double height = h.profile_height > 0 ? h.profile_height : 30 * d;
+  check_limit(t, "bin_width", s.channel->length / bin, kMaxObserverBins,
+              "the bins along the channel (length / bin_width)");
+  check_limit(t, "slice", s.channel->width / slice, kMaxObserverBins,
+              "the slices across the gap (width / slice)");
+  check_limit(t, h.profile_height > 0 ? "profile_height" : "slice", height / slice,
+              kMaxObserverBins, "the slices of the depth profile (profile_height / slice)");
+}
+
+// Fails `key` of `t` when `amount` of `what` passes `limit`.
+void check_limit(const TomlReader& t, std::string_view key, double amount, double limit,
+                 const std::string& what) {
+  if (!(amount <= limit))
+    t.fail(key, fmt::format("{} would be {:.3g}, at most {:.0e} (docs/scene-format.md, "
+                            "\"Limits\")",
+                            what, amount, limit));
+}
 
 void read_time(TomlReader& t, SceneSpec& s) {
   const bool by_duration = t.has("duration"), by_steps = t.has("steps");
@@ -116,12 +155,15 @@ void read_channel(TomlReader& top, SceneSpec& s) {
     RoughBaseSpec b;
     b.where = r->location("radius");
     b.material = r->string("material");
-    b.radius = r->number("radius", Range::positive());
+    b.radius = r->number("radius", kRadius);
     b.polydispersity = r->number_or("polydispersity", 0.0, {0, 1, false, true});
     b.coverage = r->number_or("coverage", 0.5, {0, 0.54, true, false});
     b.length = r->number_or("length", s.channel->length + 4 * b.radius, Range::positive());
     if (2 * b.radius * (1 + b.polydispersity) > s.channel->width)
       r->fail("radius", "the base grains must fit in the channel's width");
+    check_limit(*r, "radius",
+                b.coverage * b.length * s.channel->width / (std::numbers::pi * b.radius * b.radius),
+                kMaxGrains, "the base's grains (coverage x length x width / (pi radius^2))");
     r->finish();
     s.rough_base = b;
   }
@@ -129,7 +171,7 @@ void read_channel(TomlReader& top, SceneSpec& s) {
     HopperSpec q;
     q.where = h->location("radius");
     q.material = h->string("material");
-    q.radius = h->number("radius", Range::positive());
+    q.radius = h->number("radius", kRadius);
     q.polydispersity = h->number_or("polydispersity", 0.0, {0, 1, false, true});
     const bool by_count = h->has("rate_per_mm"), by_mass = h->has("mass_rate_per_m");
     if (by_count == by_mass)
@@ -146,6 +188,14 @@ void read_channel(TomlReader& top, SceneSpec& s) {
                                           "({:.4g} m) wide on every axis",
                                           d_max));
     if (!s.channel) h->fail("rate_per_mm", "[hopper] needs a [channel]: its rate is per width");
+    double cells = 1; // the overlap grid: cells of a largest contact distance, d_max or more
+    for (int d = 0; d < 3; ++d)
+      cells *= (q.region_max[d] - q.region_min[d]) / d_max + 2;
+    check_limit(*h, "region_max", cells, kMaxGridCells,
+                "the insertion box's cells (its volume over the largest grain's cube)");
+    if (by_count)
+      check_limit(*h, "rate_per_mm", *q.rate_per_mm * s.channel->width * 1e3, kMaxGrains,
+                  "the grains inserted per second (rate_per_mm x width in mm)");
     h->finish();
     s.hopper = q;
   }
@@ -278,7 +328,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
     q.position = p.vec3("position");
     q.velocity = p.vec3_or("velocity", Vec3::Zero());
     q.angular_velocity = p.vec3_or("angular_velocity", Vec3::Zero());
-    q.radius = p.number("radius", Range::positive());
+    q.radius = p.number("radius", kRadius);
     q.material = p.string("material");
     q.frozen = p.boolean_or("frozen", false);
     p.finish();
@@ -294,7 +344,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
     for (int d = 0; d < 3; ++d)
       if (!(q.region_max[d] > q.region_min[d]))
         f.fail("region_max", "must be above region_min in x, y and z");
-    q.radius = f.number("radius", Range::positive());
+    q.radius = f.number("radius", kRadius);
     q.polydispersity = f.number_or("polydispersity", 0.0, {0, 1, false, true});
     q.velocity = f.vec3_or("velocity", Vec3::Zero());
     q.velocity_jitter = f.number_or("velocity_jitter", 0.0, Range::non_negative());
@@ -353,6 +403,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
       h.fit_x_max = hp->number_or("fit_x_max", 0.9 * s.channel->length, Range::positive());
       if (!(h.fit_x_max > h.fit_x_min)) hp->fail("fit_x_max", "must be above fit_x_min");
       h.profile_height = hp->number_or("profile_height", 0.0, Range::positive());
+      check_heap_bins(*hp, h, s);
       hp->finish();
       s.observe.heap = h;
     }

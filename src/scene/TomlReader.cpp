@@ -63,10 +63,19 @@ const toml::node& TomlReader::need(std::string_view key) {
   return *n;
 }
 
+// A TOML number as a double. toml++'s value<double>() is empty for an
+// integer that a double cannot hold exactly (9223372036854775807), which
+// reached users as "bad optional access"; the nearest double is what the
+// range checks need.
+static double number_value(const toml::node& n) {
+  if (const auto* f = n.as_floating_point()) return f->get();
+  return static_cast<double>(n.as_integer()->get());
+}
+
 double TomlReader::number(std::string_view key, const Range& range) {
   const toml::node& n = need(key);
   if (!n.is_number()) fail(key, "expected a number, got " + type_name(n));
-  const double v = n.value<double>().value();
+  const double v = number_value(n);
   if (!range.contains(v)) fail(key, fmt::format("{} is out of range, allowed {}", v, range.text()));
   return v;
 }
@@ -130,7 +139,7 @@ std::vector<double> TomlReader::numbers(std::string_view key, std::size_t count,
   std::vector<double> out;
   for (const auto& e : *a) {
     if (!e.is_number()) fail(key, fmt::format("expected an array of {} numbers", count));
-    const double v = e.value<double>().value();
+    const double v = number_value(e);
     if (!range.contains(v))
       fail(key, fmt::format("element {} is out of range, allowed {}", v, range.text()));
     out.push_back(v);

@@ -92,6 +92,21 @@ TEST(CommandLine, SeriesPrintsTheRecordedSeriesAsATable) {
   EXPECT_NE(bad.err.find("no series \"no_such_series\" (recorded: "), std::string::npos) << bad.err;
 }
 
+// A scene whose grains would need more memory than allowed is refused before
+// anything is allocated, naming the key that asks for most of them:
+// good_channel's rough base, 166 grains at 600 bytes, against 1e-5 GB.
+TEST(CommandLine, MaxMemoryRefusesABiggerSceneNamingItsKey) {
+  const std::string scene = std::string(HEAPFLOW_SOURCE_DIR) + "/tests/scenes/good_channel.toml";
+  const auto r = test::heapflow("run " + scene + " --max-memory 1e-5 --out /tmp/hf_cli_max_memory");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("rough_base.radius: the scene's"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than the 1e-05 GB allowed"), std::string::npos) << r.err;
+  const auto ok = test::heapflow("run " + scene + " --max-memory 1 --steps 10 --quiet --out " +
+                                 "/tmp/hf_cli_max_memory");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
 TEST(CommandLine, ResumeWithoutACheckpointIsAOneLineError) {
   std::filesystem::create_directories("/tmp/hf_cli_empty_dir");
   std::filesystem::remove("/tmp/hf_cli_empty_dir/checkpoint.bin");
