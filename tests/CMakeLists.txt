@@ -115,6 +115,21 @@ if(HEAPFLOW_HAVE_UI)
                        PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
 
+# The scene fuzzer (tests/fuzz/SceneFuzz.cpp): seeded mutations of every
+# good and bad scene through the loader, the builder and 200 steps, each in a
+# child; fails on an internal error, a signal or sanitizer report, or a hang.
+# CI runs it under the asan preset too (scripts/test).
+add_executable(scene_fuzz fuzz/SceneFuzz.cpp)
+target_link_libraries(scene_fuzz PRIVATE hf_app)
+set(HEAPFLOW_FUZZ_SECONDS 60 CACHE STRING "Budget of the Fuzz.Scenes test [s]")
+add_test(NAME Fuzz.Scenes
+         COMMAND scene_fuzz --seconds ${HEAPFLOW_FUZZ_SECONDS} --seed 1
+                 --keep ${CMAKE_CURRENT_BINARY_DIR}/fuzz-failures ${PROJECT_SOURCE_DIR}/scenes
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes ${CMAKE_CURRENT_SOURCE_DIR}/scenes/bad
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/hard)
+math(EXPR fuzz_timeout "${HEAPFLOW_FUZZ_SECONDS} * 3 + 60")
+set_tests_properties(Fuzz.Scenes PROPERTIES TIMEOUT ${fuzz_timeout} ENVIRONMENT OMP_NUM_THREADS=1)
+
 # Hard case, a dense pile of 10,000 grains at rest for 2e5 steps: four tests
 # chained by fixtures (the pile pours for 1e5 steps; it settles; steps 0 to 1e5
 # at rest; steps 1e5 to 2e5, judged over all 2e5), each on both cores and each
