@@ -131,7 +131,9 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   sweep_cmd->add_option("--out", sweep.out, "Sweep directory (default: the file's sweep.out)");
-  sweep_cmd->add_option("--threads", sweep.threads, "OpenMP threads per rank (default: all cores)")
+  sweep_cmd
+      ->add_option("--threads", sweep.threads,
+                   "OpenMP threads per rank (default: the cores other processes leave idle)")
       ->check(CLI::Range(1, 1024));
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No per-run lines");
 

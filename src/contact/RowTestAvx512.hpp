@@ -24,9 +24,11 @@
 #define HF_SIMD8 1
 
 // GCC 12's AVX-512 intrinsics start many results from _mm512_undefined_*,
-// which -Wmaybe-uninitialized flags once they are inlined here.
+// which -Wmaybe-uninitialized flags once they are inlined here (and, with
+// the sanitizers' instrumentation, -Wuninitialized: the asan preset).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 namespace hf {
 namespace row_test {
 // The records (x, y, z, r) of grains g[0..8) as four registers of eight lanes.
