@@ -88,9 +88,7 @@ void check_memory(const SceneSpec& s) {
       most = double(s.fills[k].count), key = fmt::format("fill[{}].count", k);
   }
   if (s.rough_base && s.channel) {
-    const RoughBaseSpec& b = *s.rough_base;
-    const double n =
-        b.coverage * b.length * s.channel->width / (std::numbers::pi * b.radius * b.radius);
+    const double n = rough_base_grains(*s.rough_base, s.channel->width);
     grains += n;
     if (n > most) key = "rough_base.radius";
   }

@@ -161,9 +161,8 @@ void read_channel(TomlReader& top, SceneSpec& s) {
     b.length = r->number_or("length", s.channel->length + 4 * b.radius, Range::positive());
     if (2 * b.radius * (1 + b.polydispersity) > s.channel->width)
       r->fail("radius", "the base grains must fit in the channel's width");
-    check_limit(*r, "radius",
-                b.coverage * b.length * s.channel->width / (std::numbers::pi * b.radius * b.radius),
-                kMaxGrains, "the base's grains (coverage x length x width / (pi radius^2))");
+    check_limit(*r, "radius", rough_base_grains(b, s.channel->width), kMaxGrains,
+                "the base's grains (coverage x length x width / (pi radius^2))");
     r->finish();
     s.rough_base = b;
   }

@@ -7,6 +7,7 @@
 #include "integrate/TimeStep.hpp"
 
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,6 +73,13 @@ struct RoughBaseSpec {
   double length = 0;         // base extent from x = 0 [m]; default L + 4 R
   std::string where;
 };
+
+// About how many grains the base holds: its projected area fraction over one
+// grain's disc, coverage x length x width / (pi R^2); for the loader's limit
+// and the build's memory estimate alike.
+inline double rough_base_grains(const RoughBaseSpec& b, double width) {
+  return b.coverage * b.length * width / (std::numbers::pi * b.radius * b.radius);
+}
 
 // Q_in is given per unit width, as in the paper: particles per second per mm
 // of width, or kg/s per m of width.
