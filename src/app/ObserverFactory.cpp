@@ -30,9 +30,7 @@ Params channel_params(const SceneSpec& scene, const Simulation& sim, std::int64_
   const Vec3& g = sim.gravity();
   p.g = g.norm();
   p.tilt = std::atan2(g.x(), -g.z()); // g = |g| (sin theta, 0, -cos theta)
-  const double d = scene.hopper ? 2.0 * scene.hopper->radius
-                                : (scene.rough_base ? 2.0 * scene.rough_base->radius : 0.0);
-  p.diameter = d > 0 ? d : 1e-3;
+  p.diameter = observed_diameter(scene);
   p.z_base = scene.rough_base ? scene.rough_base->radius : 0.0;
   return p;
 }
@@ -70,12 +68,12 @@ std::vector<std::unique_ptr<Observer>> make_observers(const SceneSpec& scene, co
     p.static_samples = h.static_samples;
     p.release_speed = std::max(h.release_speed, h.static_speed);
     p.packing_fraction = h.packing_fraction;
-    p.bin_width = h.bin_width > 0 ? h.bin_width : 2.0 * p.diameter;
-    p.slice = h.slice > 0 ? h.slice : 0.5 * p.diameter;
+    p.bin_width = h.bin_width_for(p.diameter);
+    p.slice = h.slice_for(p.diameter);
     p.flow_fraction = h.flow_fraction;
     p.fit_x_min = h.fit_x_min;
     p.fit_x_max = h.fit_x_max;
-    p.profile_height = h.profile_height > 0 ? h.profile_height : 30.0 * p.diameter;
+    p.profile_height = h.profile_height_for(p.diameter);
     out.push_back(std::make_unique<HeapObserver>(p, series));
   }
   if (spec.pair_collision)

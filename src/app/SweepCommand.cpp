@@ -91,14 +91,20 @@ struct Mpi {
   }
 };
 
-nlohmann::json row_of(const std::string& dir, const std::vector<std::string>& sets,
-                      const nlohmann::json& a) {
+// A row's folder and the values its run swept ("key=value" -> set.key).
+nlohmann::json row_head(const std::string& dir, const std::vector<std::string>& sets) {
   nlohmann::json row;
   row["dir"] = dir;
   for (const auto& s : sets) {
     const auto eq = s.find('=');
     row["set"][s.substr(0, eq)] = s.substr(eq + 1);
   }
+  return row;
+}
+
+nlohmann::json row_of(const std::string& dir, const std::vector<std::string>& sets,
+                      const nlohmann::json& a) {
+  nlohmann::json row = row_head(dir, sets);
   row.update(claim_row(a));
   row["width_m"] = nullptr;
   // W from the run's resolved scene (run.h5 /scene/resolved has the channel).
@@ -112,12 +118,7 @@ nlohmann::json row_of(const std::string& dir, const std::vector<std::string>& se
 
 nlohmann::json failed_row(const std::string& dir, const std::vector<std::string>& sets,
                           const std::string& why) {
-  nlohmann::json row;
-  row["dir"] = dir;
-  for (const auto& s : sets) {
-    const auto eq = s.find('=');
-    row["set"][s.substr(0, eq)] = s.substr(eq + 1);
-  }
+  nlohmann::json row = row_head(dir, sets);
   row["failed"] = true;
   row["error"] = why;
   return row;

@@ -37,7 +37,7 @@ public:
   // The threads to use from now on: re-decided when a period has passed
   // since the last decision, from the cores the others kept busy meanwhile.
   int threads(Clock::time_point now = Clock::now());
-  // The others' busy cores over the last period [cores], for the summary.
+  // The others' busy cores over the last period [cores] (tests, diagnostics).
   double others_busy() const { return m_others; }
 
 private:

@@ -29,20 +29,15 @@ constexpr double kMaxObserverBins = 1e6;       // bins of the heap observer alon
 void check_limit(const TomlReader& t, std::string_view key, double amount, double limit,
                  const std::string& what);
 
-// The heap observer's grids, with its defaults in grain diameters d
-// (app/ObserverFactory.cpp: bins 2 d, slices d / 2, the profile 30 d high).
+// The heap observer's grids as it will use them (HeapObserveSpec's *_for:
+// bins 2 d, slices d / 2, the profile 30 d high by default).
 void check_heap_bins(const TomlReader& t, const HeapObserveSpec& h, const SceneSpec& s) {
-  const double d0 = s.hopper ? 2 * s.hopper->radius
-                             : (s.rough_base ? 2 * s.rough_base->radius : 0.0),
-               d = d0 > 0 ? d0 : 1e-3; // [m]
-  const double bin = h.bin_width > 0 ? h.bin_width : 2 * d;
-  const double slice = h.slice > 0 ? h.slice : 0.5 * d;
-  const double height = h.profile_height > 0 ? h.profile_height : 30 * d;
-  check_limit(t, "bin_width", s.channel->length / bin, kMaxObserverBins,
+  const double d = observed_diameter(s), slice = h.slice_for(d);
+  check_limit(t, "bin_width", s.channel->length / h.bin_width_for(d), kMaxObserverBins,
               "the bins along the channel (length / bin_width)");
   check_limit(t, "slice", s.channel->width / slice, kMaxObserverBins,
               "the slices across the gap (width / slice)");
-  check_limit(t, h.profile_height > 0 ? "profile_height" : "slice", height / slice,
+  check_limit(t, h.profile_height > 0 ? "profile_height" : "slice", h.profile_height_for(d) / slice,
               kMaxObserverBins, "the slices of the depth profile (profile_height / slice)");
 }
 

@@ -108,6 +108,12 @@ struct HeapObserveSpec {
   double flow_fraction = 0.1;
   double fit_x_min = -1, fit_x_max = -1; // [m], default 0.1 L and 0.9 L
   double profile_height = 0;             // [m], default 30 d
+  // The grids as the observer uses them, for a grain diameter d [m].
+  double bin_width_for(double d) const { return bin_width > 0 ? bin_width : 2.0 * d; }
+  double slice_for(double d) const { return slice > 0 ? slice : 0.5 * d; }
+  double profile_height_for(double d) const {
+    return profile_height > 0 ? profile_height : 30.0 * d;
+  }
 };
 
 // [observe.fields]: the heap from coarse-grained fields; zero means "derive
@@ -165,6 +171,14 @@ struct SceneSpec {
 
 // Reads and validates a scene file; overrides are "dotted.key=value" strings
 // (the command line's --set), applied before validation.
+// The grain diameter the observers' defaults are counted in: the hopper's,
+// else the rough base's, else 1 mm [m].
+inline double observed_diameter(const SceneSpec& s) {
+  const double d =
+      s.hopper ? 2.0 * s.hopper->radius : (s.rough_base ? 2.0 * s.rough_base->radius : 0.0);
+  return d > 0 ? d : 1e-3;
+}
+
 SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from a scene's text; `path` names it in messages (a resume reads
 // the text its checkpoint holds, whatever the file holds now).

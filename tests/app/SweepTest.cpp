@@ -14,6 +14,13 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kSweep = std::string(HEAPFLOW_SOURCE_DIR) + "/tests/scenes/sweep_tiny.toml";
 
+// sweep_tiny on 2 MPI ranks over loopback into `out`, within `timeout` s.
+std::string mpi_sweep(const std::string& out, int timeout = 300) {
+  return "timeout " + std::to_string(timeout) +
+         " mpirun --allow-run-as-root --oversubscribe -n 2 " + std::string(HEAPFLOW_BINARY) +
+         " sweep " + kSweep + " --out " + out + " --threads 1";
+}
+
 TEST(Sweep, GridIsTheProductOfTheListsLastKeyFastest) {
   const auto spec = hf::load_sweep(kSweep);
   const auto runs = hf::sweep_runs(spec);
@@ -39,9 +46,7 @@ TEST(Sweep, BadFileNamesTheLineAndKey) {
 TEST(Sweep, TwoMpiRanksShareTheRunsAndRank0CollectsThem) {
   const std::string out = "/tmp/hf_sweep_mpi";
   fs::remove_all(out);
-  const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -n 2 " +
-                          std::string(HEAPFLOW_BINARY) + " sweep " + kSweep + " --out " + out +
-                          " --threads 1";
+  const std::string cmd = mpi_sweep(out);
   const auto r = hf::test::command(cmd);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("[rank 0]: run 1/4"), std::string::npos) << r.out;
@@ -84,9 +89,7 @@ TEST(Sweep, AFailingRunIsRecordedAndTheOtherRanksFinish) {
   // Run 2 of 4 (index 1, rank 1 of 2): Q_in 15, W 0.03.
   const std::string taken = out + "/run_001_rate_per_mm=15_width=0.03";
   std::ofstream(taken) << "not a folder\n";
-  const std::string cmd = "timeout 300 mpirun --allow-run-as-root --oversubscribe -n 2 " +
-                          std::string(HEAPFLOW_BINARY) + " sweep " + kSweep + " --out " + out +
-                          " --threads 1";
+  const std::string cmd = mpi_sweep(out);
   const auto r = hf::test::command(cmd);
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
   EXPECT_NE(r.err.find("run 2/4 failed"), std::string::npos) << r.err;
