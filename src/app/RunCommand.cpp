@@ -131,18 +131,24 @@ nlohmann::json run_scene(const RunOptions& options) {
   std::string last_good;
   std::int64_t last_good_step = done;
   // The copy holds the whole series store, so it grows with the run: it is
-  // refreshed at most every 5 s of wall time, not after every chunk of steps
-  // (with observations every 184 steps that took a third of a channel run).
+  // refreshed at most every 5 s of wall time, and never sooner than 100 times
+  // what the last copy took, so it costs at most 1 % of the run. (With
+  // observations every 184 steps, a copy after every chunk took a third of a
+  // channel run; every 5 s, the paper's channel at t = 20 s, 41 MB, still
+  // spent 7 % of its time here: perf, session 20.)
   auto last_kept = std::chrono::steady_clock::now();
+  std::chrono::duration<double> keep_gap{5.0};
   auto keep_good = [&](bool force = false) {
     if (o.out.empty()) return;
     const auto now = std::chrono::steady_clock::now();
-    if (!force && now - last_kept < std::chrono::seconds(5)) return;
-    last_kept = now;
+    if (!force && now - last_kept < keep_gap) return;
     CheckpointHeader h = header;
     h.step = sim.step_count();
     last_good = checkpoint_bytes(h, sim, series, observers);
     last_good_step = h.step;
+    last_kept = std::chrono::steady_clock::now();
+    keep_gap = std::max(std::chrono::duration<double>(5.0),
+                        std::chrono::duration<double>(100.0 * (last_kept - now)));
   };
   keep_good(true);
   // When a run must stop: writes the last good state and says where it is.

@@ -53,25 +53,17 @@ ColumnIndex index_columns(const ParticleStore& s, const CgGrid& g, double c) {
   return ix;
 }
 
-// Calls f(node, phi, i) for the nodes of column b within the kernel's reach
-// of each free grain i, and of each grain's mirror image in the wall. The
-// grains come in a fixed order (by column, then by index), so every node's
-// sums are the same whichever thread computes the column.
+// Calls f(i, ex) for each free grain i whose kernel reaches column b
+// (|ex| < c, ex = x_b - x_i), and for each grain's mirror image in the wall.
+// The grains come in a fixed order (by column, then by index), so every
+// node's sums are the same whichever thread computes the column.
 template <class F>
 void for_column(const ParticleStore& s, const CgGrid& g, const CgOptions& o, const ColumnIndex& ix,
                 std::size_t b, F&& f) {
   const double c = o.kernel.c, xb = g.x(b);
   auto visit = [&](std::size_t i, double xi) {
     const double ex = xb - xi;
-    if (std::abs(ex) >= c) return;
-    const double z = s.z[i];
-    const long k_lo = std::max(0L, long(std::ceil((z - c - g.z0) / g.dz - 0.5)));
-    const long k_hi = std::min(long(g.nz) - 1, long(std::floor((z + c - g.z0) / g.dz - 0.5)));
-    for (long k = k_lo; k <= k_hi; ++k) {
-      const double ez = g.z(std::size_t(k)) - z;
-      const double phi = o.kernel(ex * ex + ez * ez);
-      if (phi > 0) f(g.at(b, std::size_t(k)), phi, i);
-    }
+    if (std::abs(ex) < c) f(i, ex);
   };
   const long lo = std::max(0L, long(b) + 1 - ix.reach);
   const long hi = std::min(long(ix.start.size()) - 2, long(b) + 1 + ix.reach);
@@ -94,6 +86,27 @@ void for_column(const ParticleStore& s, const CgGrid& g, const CgOptions& o, con
   }
 }
 
+// The nodes k_lo .. k_hi of a column within c of height z in z.
+struct NodeSpan {
+  long lo = 0, hi = -1;
+};
+NodeSpan nodes_within(const CgGrid& g, double z, double c) {
+  return {std::max(0L, long(std::ceil((z - c - g.z0) / g.dz - 0.5))),
+          std::min(long(g.nz) - 1, long(std::floor((z + c - g.z0) / g.dz - 0.5)))};
+}
+
+// Calls f(node, phi, i) for the nodes of column b that grain i (or its
+// image, ex away in x) reaches with phi > 0.
+template <class F>
+void for_nodes(const ParticleStore& s, const CgGrid& g, const LucyKernel2D& kernel, std::size_t b,
+               std::size_t i, double ex, F&& f) {
+  const NodeSpan k = nodes_within(g, s.z[i], kernel.c);
+  for (long n = k.lo; n <= k.hi; ++n) {
+    const double ez = g.z(std::size_t(n)) - s.z[i];
+    const double phi = kernel(ex * ex + ez * ez);
+    if (phi > 0) f(g.at(b, std::size_t(n)), phi, i);
+  }
+}
 // V interpolated bilinearly at (x, z) from the nodes around it [m/s].
 void velocity_at(const CgFields& f, double x, double z, double v[3]) {
   const CgGrid& g = f.grid;
@@ -130,12 +143,53 @@ void add_kinetic_stress(const ParticleStore& s, const CgOptions& o, const Column
   const long nx = long(f.grid.nx);
 #pragma omp parallel for schedule(static) if (s.size() >= kParallelMin)
   for (long b = 0; b < nx; ++b)
-    for_column(s, f.grid, o, ix, std::size_t(b), [&](std::size_t node, double phi, std::size_t i) {
-      const double w = s.mass[i] * phi * inv_gap; // [kg/m^3]
-      f.sxx[node] -= w * ux[i] * ux[i];
-      f.sxz[node] -= w * ux[i] * uz[i];
-      f.szz[node] -= w * uz[i] * uz[i];
+    for_column(s, f.grid, o, ix, std::size_t(b), [&](std::size_t i, double ex) {
+      for_nodes(s, f.grid, o.kernel, std::size_t(b), i, ex,
+                [&](std::size_t node, double phi, std::size_t) {
+                  const double w = s.mass[i] * phi * inv_gap; // [kg/m^3]
+                  f.sxx[node] -= w * ux[i] * ux[i];
+                  f.sxz[node] -= w * ux[i] * uz[i];
+                  f.szz[node] -= w * uz[i] * uz[i];
+                });
     });
+}
+
+// Grain i's (or its image's) share of the volume, mass and momentum sums at
+// the nodes of column b. The loop over the column's nodes has no branch, so
+// it runs in SIMD lanes; a node beyond c gets phi = 0 and so adds +0, and
+// each node's sum still takes the grains in the same order: the fields are
+// the same bit for bit as with one node at a time (and 2.7 times faster on
+// the paper's channel, session 20). Each product keeps its factors' order.
+void add_grain(const ParticleStore& s, const CgGrid& g, const CgOptions& o, std::size_t i,
+               double ex, std::size_t b, CgFields& f) {
+  const double c = o.kernel.c, z = s.z[i];
+  const double norm = 5.0 / (std::numbers::pi * c * c); // as LucyKernel2D [1/m^2]
+  const double inv_gap = 1.0 / o.gap;                   // [1/m]
+  const double r = s.radius[i], m = s.mass[i];
+  const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r; // [m^3]
+  const double mvx = m * s.vx[i], mvy = m * s.vy[i], mvz = m * s.vz[i];
+  const NodeSpan k = nodes_within(g, z, c);
+  const double z0 = g.z0, dz = g.dz; // locals: the stores below cannot alias them
+  const std::size_t at = g.at(b, 0);
+  double* __restrict nu = f.nu.data() + at;
+  double* __restrict rho = f.rho.data() + at;
+  double* __restrict px = f.vx.data() + at; // momentum for now
+  double* __restrict py = f.vy.data() + at;
+  double* __restrict pz = f.vz.data() + at;
+  for (long n = k.lo; n <= k.hi; ++n) {
+    const double ez = (z0 + (double(n) + 0.5) * dz) - z; // as CgGrid::z
+    const double r2 = ex * ex + ez * ez;
+    // Beyond c, q >= 1 (sqrt(fl(c^2)) = c), so a = max(1 - q, 0) = 0 gives
+    // phi = 0 exactly where LucyKernel2D returns 0, and its value elsewhere.
+    const double q = std::sqrt(r2) / c, a = std::max(1.0 - q, 0.0);
+    const double phi = norm * (1.0 + 3.0 * q) * a * a * a;
+    const double w = phi * inv_gap; // [1/m^3]
+    nu[n] += volume * w;
+    rho[n] += m * w;
+    px[n] += mvx * w;
+    py[n] += mvy * w;
+    pz[n] += mvz * w;
+  }
 }
 
 } // namespace
@@ -151,18 +205,11 @@ CgFields coarse_grain(const ParticleStore& s, const CgGrid& grid, const CgOption
   f.vy.assign(n, 0.0);
   f.vz.assign(n, 0.0);
   const ColumnIndex ix = index_columns(s, grid, o.kernel.c);
-  const double inv_gap = 1.0 / o.gap; // [1/m]
   const long nx = long(grid.nx);
 #pragma omp parallel for schedule(static) if (s.size() >= kParallelMin)
   for (long b = 0; b < nx; ++b) {
-    for_column(s, grid, o, ix, std::size_t(b), [&](std::size_t node, double phi, std::size_t i) {
-      const double r = s.radius[i], m = s.mass[i], w = phi * inv_gap; // [1/m^3]
-      f.nu[node] += 4.0 / 3.0 * std::numbers::pi * r * r * r * w;
-      f.rho[node] += m * w;
-      f.vx[node] += m * s.vx[i] * w; // momentum for now
-      f.vy[node] += m * s.vy[i] * w;
-      f.vz[node] += m * s.vz[i] * w;
-    });
+    for_column(s, grid, o, ix, std::size_t(b),
+               [&](std::size_t i, double ex) { add_grain(s, grid, o, i, ex, std::size_t(b), f); });
     for (std::size_t k = 0; k < grid.nz; ++k) {
       const std::size_t q = grid.at(std::size_t(b), k);
       if (f.rho[q] > 0) {
