@@ -109,6 +109,19 @@ std::string missing_text(const nlohmann::json& claims) {
   return s + "); run the command again to go on. The verdicts use the runs that finished.";
 }
 
+// "Run lengths: ..." with each point's simulated time, when the plan says why.
+std::string run_lengths_text(const ReproPlan& plan) {
+  if (plan.length_reason.empty()) return "";
+  std::string s = "Run lengths (simulated): ";
+  for (std::size_t k = 0; k < plan.points.size(); ++k) {
+    std::string length = "the scene's";
+    for (const auto& set : plan.points[k].sets)
+      if (set.rfind("time.duration=", 0) == 0) length = set.substr(14) + " s";
+    s += fmt::format("{}{} {}", k ? ", " : "", plan.points[k].name, length);
+  }
+  return s + ": " + plan.length_reason + ".\n\n";
+}
+
 // Markdown's ** markers dropped, for the HTML page.
 std::string without_bold(std::string s) {
   for (std::size_t at; (at = s.find("**")) != std::string::npos;)
@@ -136,7 +149,7 @@ void write_reproduce_markdown(const ReproPlan& plan, const nlohmann::json& claim
   for (std::size_t k = 0; k < plan.levers.size(); ++k)
     o << (k ? "`, `" : "") << plan.levers[k];
   o << "`: " << plan.lever_reason << ". The stiffness check below runs the paper's k_n.\n\n"
-    << "## Verdicts\n\n"
+    << run_lengths_text(plan) << "## Verdicts\n\n"
     << markdown(claims_cells(claims), 3) << "\n## Points\n\n"
     << markdown(points_cells(study)) << "\nPer run: `" << rel
     << "/<point>/seed_<s>/analysis.json` and `run.json`; the table: `" << rel

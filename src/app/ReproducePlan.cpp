@@ -67,8 +67,7 @@ ReproPlan full_plan() {
   const std::string w10 = "ssh_w10", w20 = "ssh_w20";
   const std::string box10 = "[0.152, 0.04, 0.55]", box15 = "[0.152, 0.06, 0.55]";
   // The paper's channels first (Figs. 2b and 5), then the rest of Figs. 4a
-  // and 4b. W = 20 R at 650 /s/mm grows in about 1 s and holds 5e4 grains
-  // (measured, session 16): 10 s give 5 s of steady state at half the cost.
+  // and 4b.
   p.points = {channel_point("w10_q225", w10, 0.04, 225, box10),
               channel_point("w20_q650", w20, 0.08, 650, ""),
               channel_point("w10_q160", w10, 0.04, 160, box10),
@@ -77,14 +76,27 @@ ReproPlan full_plan() {
               channel_point("w15_q300", w10, 0.06, 300, box15)};
   p.points[0].paper_channel = true;
   p.points[1].paper_channel = true;
-  p.points[1].sets.push_back("time.duration=10");
+  // A run lasts t0 + 3 tau (the steady state's start, app/RunAnalysis) plus
+  // max(3 tau, 5 s) of steady state, or the scenes' 20 s if that is shorter,
+  // with tau and t0 (under 1 s) as the first full study measured them
+  // (docs/reproduction.md, "Run lengths"): W = 20 R at 650 /s/mm, tau = 0.79 s,
+  // holds 5e4 grains: 8 s; W = 10 R at 120, tau = 2.66 s: 17 s; at 300,
+  // tau = 1.62 s: 11 s. The others (tau 3.0-3.7 s) keep 20 s.
+  p.length_reason = "t0 + 3 tau (where the steady state starts) plus max(3 tau, 5 s) of steady "
+                    "state, with tau and t0 as the first full study (2026-12-18) measured them, "
+                    "or the scenes' 20 s where that is shorter";
+  p.points[1].sets.push_back("time.duration=8");
+  p.points[3].sets.push_back("time.duration=17");
+  p.points[4].sets.push_back("time.duration=11");
   for (auto& pt : p.points)
     pt.first_seed = 1;
-  ReproPoint stiff = p.points[2];
-  stiff.name = "w10_q160_kn4e4";
+  // The stiffness check at the smallest channel: the paper's k_n takes
+  // sqrt(10) times as many steps, so there it costs least (7e3 grains).
+  ReproPoint stiff = p.points[3];
+  stiff.name = "w10_q120_kn4e4";
   stiff.sets.push_back("contact.k_n=4e4"); // the paper's; after the levers, so it wins
   stiff.role = "stiffness";
-  stiff.against = "w10_q160";
+  stiff.against = "w10_q120";
   ReproPoint theta = p.points[0];
   theta.name = "w10_q225_theta40";
   theta.sets.push_back("gravity.tilt_deg=40");
@@ -99,7 +111,7 @@ ReproPlan full_plan() {
   length.against = "w10_q225";
   length.paper_channel = false;
   length.seeds = 2;
-  p.points.insert(p.points.begin() + 3, stiff); // right after the point it checks
+  p.points.insert(p.points.begin() + 4, stiff); // right after the point it checks
   p.points.insert(p.points.end(), {theta, length});
   return p;
 }

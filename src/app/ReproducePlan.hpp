@@ -41,6 +41,7 @@ struct ReproPlan {
   std::string mode;                // "quick" or "full"
   std::vector<std::string> levers; // cost levers, --set before each point's own
   std::string lever_reason;        // why these, in a sentence
+  std::string length_reason;       // why the runs last as long as they do, or empty
   std::vector<ReproPoint> points;
 };
 
