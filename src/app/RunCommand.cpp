@@ -7,6 +7,7 @@
 #include "core/CoreShare.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
+#include "core/Steps.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/RunWriter.hpp"
 #include "scene/Build.hpp"
@@ -75,9 +76,7 @@ nlohmann::json run_scene(const RunOptions& options) {
   Simulation& sim = *built.sim;
   const std::int64_t total = o.steps > 0 ? o.steps : built.derived.steps;
   if (!o.out.empty()) std::filesystem::create_directories(o.out);
-  const auto steps_of = [&](double s) {
-    return std::max<std::int64_t>(1, std::llround(s / sim.dt()));
-  };
+  const auto steps_of = [&](double s) { return steps_in(s, sim.dt()); };
 
   SeriesStore series;
   auto observers = make_observers(spec, sim, series);
@@ -125,6 +124,7 @@ nlohmann::json run_scene(const RunOptions& options) {
   auto checkpoint = [&] {
     CheckpointHeader h = header;
     h.step = sim.step_count();
+    if (writer) writer->sync(h.step); // every frame the checkpoint counts is in run.h5
     write_checkpoint(o.out, h, sim, series, observers);
   };
   // The last state found finite, kept to be written if a later one is not.

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -166,12 +167,38 @@ void RunWriter::reconcile() {
   flush();
 }
 
-// A close that succeeded left the file whole: its undo log can go.
+// A close at the end of a run leaves the file whole: the frames written since
+// the last flush are indexed and the undo log can go. A run stopping on an
+// error (a full disk, found by a write or a flush) may have left part of what
+// came after the last flush in the file, frames that HDF5's cache evicted
+// between two flushes among it, and HDF5 may then close "successfully" a
+// file it could not finish writing (measured: a flush failed with EFBIG,
+// the close returned 0, and /frames no longer opened). So then the log
+// undoes everything since the last flush, whatever the close returned:
+// run.h5 is as the last flush left it, which is what the indexes list.
 RunWriter::~RunWriter() {
   if (!m_file) return;
-  if (H5Fclose(m_file.release()) < 0) return;
-  std::error_code ignored;
-  std::filesystem::remove(h5::undo_log_path(m_p.dir + "/run.h5"), ignored);
+  const std::string path = m_p.dir + "/run.h5";
+  const bool stopping = std::uncaught_exceptions() > 0;
+  // The series' datasets first: HDF5 closes the file (and the driver its
+  // log's lock) only when nothing in it is open any more.
+  m_series_sets.clear();
+  m_grid_sets.clear();
+  if (H5Fclose(m_file.release()) >= 0 && !stopping) {
+    try {
+      write_xdmf();
+    } catch (const std::exception&) {
+      // The index stays as the last flush left it: it lists fewer frames.
+    }
+    std::error_code ignored;
+    std::filesystem::remove(h5::undo_log_path(path), ignored);
+    return;
+  }
+  try {
+    h5::roll_back(path);
+  } catch (const std::exception&) {
+    // The log stays; `heapflow recover`, or the next reader, undoes it.
+  }
 }
 
 std::int64_t RunWriter::interval() const {
@@ -180,11 +207,19 @@ std::int64_t RunWriter::interval() const {
 }
 
 void RunWriter::observe(const Simulation& sim) {
+  const std::int64_t step = sim.step_count();
   if (m_p.frame_every_steps > 0 &&
-      (m_last_frame_step < 0 || sim.step_count() - m_last_frame_step >= m_p.frame_every_steps))
+      (m_last_frame_step < 0 || step - m_last_frame_step >= m_p.frame_every_steps))
     write_frame(sim);
+  if (m_last_sync_step < 0 || step - m_last_sync_step >= m_p.flush_every_steps ||
+      m_unflushed_bytes >= m_p.flush_every_bytes)
+    sync(step);
+}
+
+void RunWriter::sync(std::int64_t step) {
   write_series();
   flush();
+  m_last_sync_step = step;
 }
 
 void RunWriter::finish(const Simulation& sim) {
@@ -211,6 +246,9 @@ void RunWriter::write_frame(const Simulation& sim) {
   if (m_p.fields) write_fields(g.get(), field_snapshot(sim, *m_p.fields));
   m_frames.push_back({sim.time(), n});
   m_last_frame_step = sim.step_count();
+  // Three xyz vectors, speed and radius as doubles, id, state and vertex.
+  m_unflushed_bytes += n * (11 * sizeof(double) + sizeof(std::int64_t) + 1 + sizeof(std::int32_t));
+
   if (m_p.on_frame) m_p.on_frame(f, m_frames.size() - 1);
 }
 
@@ -228,6 +266,7 @@ void RunWriter::write_fields(hid_t frame, const FieldSnapshot& f) {
   h5::write_doubles(g.get(), "speed", f.speed, {grid.nx, grid.nz});
   h5::write_doubles(g.get(), "free_surface", f.free_surface, {grid.nx});
   h5::write_doubles(g.get(), "interface", f.interface, {grid.nx});
+  m_unflushed_bytes += 2 * sizeof(double) * grid.nx * grid.nz;
 }
 
 void RunWriter::write_series() {
@@ -270,6 +309,8 @@ void RunWriter::flush() {
   h5::check(H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL), ("flush " + m_p.dir + "/run.h5").c_str());
   h5::commit(m_file.get());
   write_xdmf();
+  m_unflushed_bytes = 0;
+  ++m_flushes;
 }
 
 // Only the frames since the last flush are added to the indexes, unless they

@@ -2,9 +2,12 @@
 // DIR/run.h5 and DIR/run.xdmf (docs/data-format.md): the scene, frames of the
 // particle state at an interval, every observer's series and the space-time
 // grid h(x, t). It is an observer placed after the others, so it writes the
-// rows they have just appended. After every write the file is flushed and the
-// XDMF index is replaced atomically, so a run killed with SIGKILL leaves a
-// file that opens and holds everything up to the last flush.
+// rows they have just appended. The file is flushed, and the XDMF indexes
+// extended, every flush_every_steps and whenever the frames written since the
+// last flush reach flush_every_bytes (so memory and the work per frame stay
+// bounded for any number of frames), and before every checkpoint (so a
+// checkpoint never names a frame the file may lose). A run killed with
+// SIGKILL leaves a file that opens and holds everything up to the last flush.
 #include "io/FrameView.hpp"
 #include "io/H5Handle.hpp"
 #include "io/XdmfIndex.hpp"
@@ -24,8 +27,11 @@ struct RunWriterParams {
   std::string dir;
   std::int64_t frame_every_steps = 0; // 0: no frames
   std::int64_t flush_every_steps = 1; // series are written at least this often
-  std::string scene_text;             // the scene file as read
-  std::string resolved_json;          // `heapflow info --json` of the scene
+  // ... and frames flushed once this many bytes of them are unflushed: a
+  // flush is a fixed cost (about 1 ms), 64 MiB is a second of a disk's writes.
+  std::size_t flush_every_bytes = std::size_t(64) << 20;
+  std::string scene_text;    // the scene file as read
+  std::string resolved_json; // `heapflow info --json` of the scene
   // Called after each frame is written, with the frame and its index
   // (`heapflow run --render-every`).
   std::function<void(const FrameView&, std::size_t)> on_frame;
@@ -49,7 +55,11 @@ public:
   void read_state(std::istream& in) override;
   // Writes the final state as a frame (when frames are on) and flushes.
   void finish(const Simulation& sim);
+  // Writes the series' new rows and flushes: what a checkpoint at `step`
+  // refers to is then in the file.
+  void sync(std::int64_t step);
   std::size_t frames_written() const { return m_frames.size(); }
+  std::size_t flushes() const { return m_flushes; } // since this writer opened the file
 
 private:
   void write_frame(const Simulation& sim);
@@ -71,6 +81,9 @@ private:
   XmlIndex m_run_index, m_fields_index; // run.xdmf, fields.xdmf
   std::size_t m_indexed = 0;            // frames the indexes hold
   std::int64_t m_last_frame_step = -1;
+  std::int64_t m_last_sync_step = -1; // -1: at the first observation
+  std::size_t m_unflushed_bytes = 0;  // of frames written since the last flush
+  std::size_t m_flushes = 0;
   struct SeriesSets {
     h5::AppendableDoubles t, value;
   };

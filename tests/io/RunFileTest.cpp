@@ -185,7 +185,10 @@ TEST(RunFile, AKillInsideAFlushIsUndoneAndEveryIndexedFrameReads) {
 // checkpoint are dropped on resume and written again, none twice, every
 // value bit for bit.
 TEST(RunFile, AResumedRunHoldsTheFramesAndRowsOfARunNeverKilled) {
+  // Each frame flushed as it is written, so that frames past a checkpoint
+  // are in the file when the run is killed.
   const std::vector<std::string> sets = {"time.duration=0.3", "output.frames_every_s=0.01",
+                                         "output.flush_every_s=0.01",
                                          "output.checkpoint_every_s=0.05"};
   const std::string whole = "/tmp/hf_resume_whole", killed = "/tmp/hf_resume_killed";
   std::filesystem::remove_all(whole);
@@ -385,6 +388,45 @@ TEST(RunFile, EveryFlushedFrameReadsAtTheMomentBeforeEachFlush) {
   }
   EXPECT_EQ(checked, 120u * 119u / 2u);
   EXPECT_EQ(unreadable, 0u) << "first: " << first_bad;
+}
+
+// Frames are flushed by time and by size, not one flush per frame (issue 25,
+// item 6): with a flush interval longer than the run, 5,000 grains and a
+// frame every step, the file is flushed each time three frames' bytes are
+// unflushed; with no size bound only at its start. Before, every frame was
+// flushed (31 flushes here), so the cost grew with the frame count.
+TEST(RunFile, FramesAreFlushedByTimeAndBySizeNotOneFlushAFrame) {
+  const std::string dir = "/tmp/hf_flush_by_size";
+  for (const bool bounded : {true, false}) {
+    std::filesystem::remove_all(dir);
+    BuiltScene built = test::build_scene("settle_box");
+    Simulation& sim = *built.sim;
+    const std::size_t n = sim.particles().size();
+    ASSERT_EQ(n, 5000u);
+    SeriesStore series;
+    RunWriterParams p;
+    p.dir = dir;
+    p.frame_every_steps = 1;
+    p.flush_every_steps = 1'000'000;
+    const std::size_t frame_bytes = n * (11 * 8 + 8 + 1 + 4); // as RunWriter counts a frame
+    p.flush_every_bytes = bounded ? 3 * frame_bytes : ~std::size_t(0);
+    std::size_t flushes = 0;
+    {
+      RunWriter writer(p, series);
+      for (int frame = 0; frame < 30; ++frame) {
+        writer.observe(sim); // frame 0 is flushed as the first observation
+        sim.step(1);
+      }
+      flushes = writer.flushes();
+      EXPECT_EQ(writer.frames_written(), 30u);
+    }
+    // Opening, the first observation, then after frames 4, 7, ..., 28.
+    EXPECT_EQ(flushes, bounded ? 11u : 2u) << (bounded ? "bounded" : "unbounded");
+    const hid_t f = H5Fopen((dir + "/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    EXPECT_EQ(frame_count(f), 30u); // the close wrote the rest
+    H5Fclose(f);
+  }
 }
 
 // A full disk, as a file-size limit: prlimit --fsize, with SIGXFSZ ignored so
