@@ -1,5 +1,7 @@
 #include "app/ObserverFactory.hpp"
 
+#include "core/Steps.hpp"
+
 #include "observe/CollisionObserver.hpp"
 #include "observe/FieldObserver.hpp"
 #include "observe/HeapObserver.hpp"
@@ -16,7 +18,7 @@ namespace {
 // A trigger given in steps, or in simulated time rounded to whole steps.
 std::int64_t steps_for(std::int64_t every_steps, double every_s, double dt) {
   if (every_steps > 0) return every_steps;
-  return std::max<std::int64_t>(1, std::llround(every_s / dt));
+  return steps_in(every_s, dt);
 }
 // The channel frame both heap observers measure in: L, W, g, theta, d and
 // the top of the base, and the trigger.
@@ -48,8 +50,7 @@ FieldParams field_params(const SceneSpec& scene, const Simulation& sim) {
   // Snapshots reach the hopper's top, where the heap can never be higher.
   p.z_top = scene.hopper ? scene.hopper->region_max.z() : p.length;
   if (f.interface_average_s > 0)
-    p.average_observations = std::max<std::int64_t>(
-        1, std::llround(f.interface_average_s / (double(p.interval_steps) * sim.dt())));
+    p.average_observations = steps_in(f.interface_average_s, double(p.interval_steps) * sim.dt());
   return p;
 }
 

@@ -4,6 +4,7 @@
 #include "contact/Restitution.hpp"
 #include "core/Error.hpp"
 #include "core/Random.hpp"
+#include "core/Steps.hpp"
 #include "scene/BuildChannel.hpp"
 
 #include <fmt/core.h>
@@ -78,7 +79,28 @@ void check_inside_walls(const SceneSpec& s, const std::vector<Plane>& walls,
 namespace {
 double g_memory_limit = 0; // [bytes], 0: the machine's memory
 
-// The grains a scene starts with, and the key that asks for most of them.
+// The most grains a hopper can have in the scene at once [-]: all it inserts
+// over the run (rate x W x duration), and never more than fill the channel
+// below the hopper's top at the densest packing (0.74) of its smallest grains;
+// infinite where neither is known. Returns the key that sets the bound.
+std::pair<double, std::string> hopper_grains_at_most(const SceneSpec& s) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!s.hopper) return {0.0, ""};
+  const HopperSpec& h = *s.hopper;
+  double inserted = inf, fits = inf;
+  const double width = s.channel ? s.channel->width : h.region_max.y() - h.region_min.y(); // [m]
+  if (h.rate_per_mm && s.duration > 0) inserted = *h.rate_per_mm * 1e3 * width * s.duration;
+  if (s.channel) {
+    const double r = h.radius * (1 - h.polydispersity); // > 0: polydispersity < 1
+    fits = 0.74 * s.channel->length * s.channel->width * h.region_max.z() /
+           (4.0 / 3.0 * std::numbers::pi * r * r * r);
+  }
+  if (inserted <= fits) return {inserted, "hopper.rate_per_mm"};
+  return {fits, "hopper.region_max"};
+}
+
+// The most grains a scene holds (at the start, and what a hopper may add),
+// and the key that asks for most of them.
 void check_memory(const SceneSpec& s) {
   double grains = double(s.particles.size()), most = grains;
   std::string key = "particles";
@@ -90,11 +112,16 @@ void check_memory(const SceneSpec& s) {
   if (s.rough_base && s.channel) {
     const double n = rough_base_grains(*s.rough_base, s.channel->width);
     grains += n;
-    if (n > most) key = "rough_base.radius";
+    if (n > most) most = n, key = "rough_base.radius";
+  }
+  if (const auto [n, hopper_key] = hopper_grains_at_most(s); n > 0 && std::isfinite(n)) {
+    grains += n;
+    if (n > most) key = hopper_key;
   }
   const double need = grains * kBytesPerGrain, limit = memory_limit();
   if (need > limit)
-    throw InputError(fmt::format("{}: {}: the scene's {:.3g} grains need about {:.3g} GB "
+    throw InputError(fmt::format("{}: {}: the scene's {:.3g} grains (at most, with what a "
+                                 "hopper inserts) need about {:.3g} GB "
                                  "({:.0f} bytes each), more than the {:.3g} GB allowed (the "
                                  "machine's memory, or --max-memory)",
                                  s.file, key, grains, need / 1e9, kBytesPerGrain, limit / 1e9));
@@ -228,7 +255,7 @@ BuiltScene build(const SceneSpec& s) {
   // int64 conversion's edge; a skin over 4 largest diameters lists nearly
   // every grain as every other's neighbour (skin = 0.5 m hung a bed).
   const double steps = s.steps > 0 ? double(s.steps) : std::ceil(s.duration / d.dt * (1 - 1e-12));
-  if (!(steps <= 1e12))
+  if (!(steps <= double(kMaxSteps)))
     throw InputError(fmt::format("{}: time.duration: {:.4g} s is {:.3g} steps of {:.4g} s, at most "
                                  "1e12",
                                  s.file, s.duration, steps, d.dt));

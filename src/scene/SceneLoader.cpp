@@ -358,8 +358,8 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
   }
   if (auto ob = top.table("observe")) {
     if (auto pc = ob->table("pair_collision")) {
-      const auto v = pc->numbers("particles", 2, Range::non_negative());
-      s.observe.pair_collision = {static_cast<std::int64_t>(v[0]), static_cast<std::int64_t>(v[1])};
+      const auto v = pc->integers("particles", 2, 0, kMaxCount);
+      s.observe.pair_collision = {v[0], v[1]};
       pc->finish();
     }
     if (auto wc = ob->table("wall_collision")) {

@@ -147,6 +147,23 @@ std::vector<double> TomlReader::numbers(std::string_view key, std::size_t count,
   return out;
 }
 
+std::vector<std::int64_t> TomlReader::integers(std::string_view key, std::size_t count,
+                                               std::int64_t lo, std::int64_t hi) {
+  const toml::node& n = need(key);
+  const toml::array* a = n.as_array();
+  if (!a || a->size() != count) fail(key, fmt::format("expected an array of {} integers", count));
+  std::vector<std::int64_t> out;
+  for (const auto& e : *a) {
+    if (!e.is_integer())
+      fail(key, fmt::format("expected an array of {} integers, got {}", count, type_name(e)));
+    const std::int64_t v = e.value<std::int64_t>().value();
+    if (v < lo || v > hi)
+      fail(key, fmt::format("element {} is out of range, allowed [{}, {}]", v, lo, hi));
+    out.push_back(v);
+  }
+  return out;
+}
+
 Vec3 TomlReader::vec3(std::string_view key) {
   const auto v = numbers(key, 3, Range::any());
   return {v[0], v[1], v[2]};

@@ -47,6 +47,9 @@ public:
   Vec3 vec3(std::string_view key);
   Vec3 vec3_or(std::string_view key, const Vec3& fallback);
   std::vector<double> numbers(std::string_view key, std::size_t count, const Range& range);
+  // An array of `count` integers in [lo, hi] (1.5 or 1e300 is refused, not cast).
+  std::vector<std::int64_t> integers(std::string_view key, std::size_t count, std::int64_t lo,
+                                     std::int64_t hi);
   std::optional<TomlReader> table(std::string_view key);
   std::vector<TomlReader> tables(std::string_view key); // an array of tables
 

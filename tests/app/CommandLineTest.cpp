@@ -107,6 +107,30 @@ TEST(CommandLine, MaxMemoryRefusesABiggerSceneNamingItsKey) {
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 
+// The estimate counts what a hopper will insert, not only the grains a
+// scene starts with: ssh_quick starts with its rough base alone (about 1e3
+// grains, under 1 MB) but its hopper fills the channel below the hopper's
+// top, at most 2.8e4 grains (17 MB). Over 1 s it inserts 6e3 (4 MB).
+TEST(CommandLine, MaxMemoryCountsTheGrainsAHopperWillInsert) {
+  const std::string scene = test::scene_path("ssh_quick");
+  const auto r =
+      test::heapflow("run " + scene + " --max-memory 0.005 --out /tmp/hf_cli_hopper_mem");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("hopper.region_max: the scene's 2.78e+04 grains (at most"),
+            std::string::npos)
+      << r.err;
+  const auto short_run =
+      test::heapflow("run " + scene + " --max-memory 0.005 --set time.duration=1" +
+                     " --steps 10 --quiet --out /tmp/hf_cli_hopper_mem");
+  EXPECT_EQ(short_run.exit_code, 0) << short_run.err;
+  const auto refused = test::heapflow("run " + scene + " --max-memory 0.003 --set time.duration=1" +
+                                      " --out /tmp/hf_cli_hopper_mem");
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("hopper.rate_per_mm: the scene's 6.17e+03 grains"), std::string::npos)
+      << refused.err;
+}
+
 TEST(CommandLine, ResumeWithoutACheckpointIsAOneLineError) {
   std::filesystem::create_directories("/tmp/hf_cli_empty_dir");
   std::filesystem::remove("/tmp/hf_cli_empty_dir/checkpoint.bin");
