@@ -26,6 +26,11 @@ endif()
 if(HEAPFLOW_SANITIZE)
   add_compile_options(-fsanitize=${HEAPFLOW_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${HEAPFLOW_SANITIZE})
+  # GCC's flow-based uninitialised-use warnings are known to misfire under
+  # the sanitizers' instrumentation (GCC's manual, -Wmaybe-uninitialized):
+  # at -O1 they flag std::variant's copy and GCC 12's own avx512fintrin.h.
+  # The release build keeps both warnings as errors.
+  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
 # Bit-for-bit results: no fused multiply-add contraction that could differ between
 # code paths, and no fast-math reassociation.

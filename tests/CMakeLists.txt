@@ -88,12 +88,19 @@ gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60
 #     --size 800 --script tests/ui/smoke.script --update-baselines
 if(HEAPFLOW_HAVE_UI)
   find_program(XVFB_RUN xvfb-run REQUIRED)
+  # Under ASan: no leak check for the window's process. Mesa's X11 driver
+  # under Xvfb keeps allocations till exit that LeakSanitizer can only place
+  # at addresses of no loaded library, so no suppression names them.
+  set(ui_env OMP_NUM_THREADS=1)
+  if(HEAPFLOW_SANITIZE)
+    list(APPEND ui_env ASAN_OPTIONS=detect_leaks=0)
+  endif()
   add_test(NAME UI.SmokeUnderXvfb
            COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24"
                    $<TARGET_FILE:heapflow-ui> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
                    --size 800 --threads 1 --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/smoke.script
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(UI.SmokeUnderXvfb PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+  set_tests_properties(UI.SmokeUnderXvfb PROPERTIES TIMEOUT 300 ENVIRONMENT "${ui_env}")
   # Exit codes as README's table gives them, checked with the output
   # (tests/expect_exit.sh): 2 without a display and for a refused value, 1
   # for a screenshot unlike its baseline.
@@ -112,7 +119,7 @@ if(HEAPFLOW_HAVE_UI)
                    ${ui_xvfb} --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/mismatch.script
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(UI.ARefusedScriptValueIsExit2 UI.AScreenshotUnlikeItsBaselineIsExit1
-                       PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+                       PROPERTIES TIMEOUT 120 ENVIRONMENT "${ui_env}")
 endif()
 
 # The scene fuzzer (tests/fuzz/SceneFuzz.cpp): seeded mutations of every
@@ -129,6 +136,24 @@ add_test(NAME Fuzz.Scenes
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/hard)
 math(EXPR fuzz_timeout "${HEAPFLOW_FUZZ_SECONDS} * 3 + 60")
 set_tests_properties(Fuzz.Scenes PROPERTIES TIMEOUT ${fuzz_timeout} ENVIRONMENT OMP_NUM_THREADS=1)
+
+# The run-file fuzzer (tests/fuzz/RunFileFuzz.cpp): seeded mutations of a
+# short channel run's checkpoint.bin (behind a checksum made to match) and
+# run.h5 (well-formed HDF5, wrong content), each given to `heapflow analyze`
+# and a resume in a child; fails as Fuzz.Scenes does.
+add_executable(run_file_fuzz fuzz/RunFileFuzz.cpp)
+target_link_libraries(run_file_fuzz PRIVATE hf_app)
+add_test(NAME Fuzz.RunFilesSeed
+         COMMAND $<TARGET_FILE:heapflow> run ${CMAKE_CURRENT_SOURCE_DIR}/scenes/channel_fields.toml
+                 --steps 3000 --set output.frames_every_s=0.01 --quiet --threads 1
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/fuzz-run-seed)
+set_tests_properties(Fuzz.RunFilesSeed PROPERTIES FIXTURES_SETUP fuzz_run_seed)
+add_test(NAME Fuzz.RunFiles
+         COMMAND run_file_fuzz --seconds ${HEAPFLOW_FUZZ_SECONDS} --seed 1 --steps 3200
+                 --keep ${CMAKE_CURRENT_BINARY_DIR}/fuzz-run-failures
+                 ${CMAKE_CURRENT_BINARY_DIR}/fuzz-run-seed)
+set_tests_properties(Fuzz.RunFiles PROPERTIES FIXTURES_REQUIRED fuzz_run_seed
+                     TIMEOUT ${fuzz_timeout} ENVIRONMENT OMP_NUM_THREADS=1)
 
 # Hard case, a dense pile of 10,000 grains at rest for 2e5 steps: four tests
 # chained by fixtures (the pile pours for 1e5 steps; it settles; steps 0 to 1e5

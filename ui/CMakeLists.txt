@@ -19,6 +19,12 @@ add_library(hf_imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp
 target_include_directories(hf_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIR}
                                                            ${IMGUI_INCLUDE_DIR}/backends)
 target_compile_options(hf_imgui_backends PRIVATE -w)
+# Not ours, so not instrumented: ImGui's OpenGL loader indexes one past its
+# array of 53 function pointers (imgui_impl_opengl3_loader.h:751, its union
+# trick), which UBSan's bounds check reports at every start.
+if(HEAPFLOW_SANITIZE)
+  target_compile_options(hf_imgui_backends PRIVATE -fno-sanitize=undefined)
+endif()
 target_link_libraries(hf_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw ${CMAKE_DL_LIBS})
 
 add_executable(heapflow-ui main.cpp App.cpp Controls.cpp GlWindow.cpp SceneView.cpp)

@@ -4,6 +4,7 @@
 #include "analysis/Steady.hpp"
 #include "analysis/WaveSpeeds.hpp"
 #include "app/Summary.hpp"
+#include "core/Error.hpp"
 #include "observe/FieldObserver.hpp"
 
 #include <fmt/core.h>
@@ -18,11 +19,19 @@ nlohmann::json number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 
+// L from the run's resolved scene; a resolved scene that is not what heapflow
+// writes (a damaged run.h5: found by run_file_fuzz) is the run's error.
 double channel_length(const RunReader& run) {
-  const auto j = nlohmann::json::parse(run.scene_resolved());
-  if (j.contains("geometry") && j["geometry"].contains("channel"))
-    return j["geometry"]["channel"].value("length_m", 0.0);
-  return 0.0;
+  try {
+    const auto j = nlohmann::json::parse(run.scene_resolved());
+    if (j.contains("geometry") && j["geometry"].contains("channel"))
+      return j["geometry"]["channel"].value("length_m", 0.0);
+    return 0.0;
+  } catch (const nlohmann::json::exception& e) {
+    throw RunError(fmt::format("{}: /scene/resolved is not the JSON heapflow writes ({}): not a "
+                               "heapflow run, or a damaged one",
+                               run.path(), e.what()));
+  }
 }
 
 } // namespace

@@ -88,7 +88,7 @@ nlohmann::json run_scene(const RunOptions& options) {
     wp.frame_every_steps = spec.frames_every_s > 0 ? steps_of(spec.frames_every_s) : 0;
     wp.flush_every_steps = steps_of(spec.flush_every_s);
     wp.scene_text = spec.text;
-    wp.resolved_json = scene_info(spec, built).dump(2);
+    wp.resolved_json = json_text(scene_info(spec, built));
     if (spec.observe.fields) wp.fields = field_params(spec, sim);
     if (o.on_frame && o.render_every > 0)
       wp.on_frame = [&o](const FrameView& f, std::size_t index) {

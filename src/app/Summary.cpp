@@ -7,8 +7,12 @@
 
 namespace hf {
 
+std::string json_text(const nlohmann::json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void write_json_atomically(const std::string& path, const nlohmann::json& j) {
-  write_file_atomically(path, j.dump(2) + "\n", std::filesystem::path(path).filename().string());
+  write_file_atomically(path, json_text(j) + "\n", std::filesystem::path(path).filename().string());
 }
 
 std::string threads_used(const nlohmann::json& summary) {

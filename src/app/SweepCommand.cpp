@@ -278,7 +278,7 @@ nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<Swee
     row["scene"] = runs[i].scene;
     mine.push_back(row);
   }
-  const auto gathered = mpi.gather(mine.dump());
+  const auto gathered = mpi.gather(json_text(mine, -1));
   if (mpi.rank != 0) return {};
 
   std::vector<nlohmann::json> rows(runs.size());

@@ -235,10 +235,10 @@ int main(int argc, char** argv) {
       if (jobs > 0) throw hf::InputError("run --jobs: only with --seeds");
       if (max_memory_gb > 0) hf::set_memory_limit(max_memory_gb * 1e9);
       if (run.render_every > 0)
-        run.on_frame =
-            hf::snapshot_writer(run.resume.empty() ? run.out : run.resume,
-                                run.resume.empty() ? hf::scene_info(run.scene, run.sets).dump()
-                                                   : hf::RunReader(run.resume).scene_resolved());
+        run.on_frame = hf::snapshot_writer(
+            run.resume.empty() ? run.out : run.resume,
+            run.resume.empty() ? hf::json_text(hf::scene_info(run.scene, run.sets), -1)
+                               : hf::RunReader(run.resume).scene_resolved());
       const auto summary = hf::run_scene(run);
       fmt::print("{}: {} particles, {} steps in {:.3g} s ({:.3g} particle-steps/s, {} threads); "
                  "summary: {}/summary.json\n",
@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
         std::cout << hf::analyze_ensemble(analyze_dir)["quantities"].dump(2) << "\n";
       } else {
         const auto a = hf::analyze_dir(analyze_dir);
-        std::cout << a.json.dump(2) << "\n";
+        std::cout << hf::json_text(a.json) << "\n";
       }
     } else if (*series_cmd) {
       std::cout << hf::series_table(series_dir, series_names, series_every);
@@ -307,7 +307,7 @@ int main(int argc, char** argv) {
     } else if (*info_cmd) {
       const auto info = hf::scene_info(info_scene, info_sets);
       if (info_json)
-        std::cout << info.dump(2) << "\n";
+        std::cout << hf::json_text(info) << "\n";
       else
         std::cout << hf::format_info(info);
     }

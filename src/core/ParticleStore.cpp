@@ -97,9 +97,21 @@ void ParticleStore::read(std::istream& in) {
   for (const auto* a : {&y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
                         &mass, &inv_mass, &inv_inertia})
     if (a->size() != n) throw std::runtime_error("particle arrays of different lengths");
-  if (material.size() != n || state.size() != n || id.size() != n ||
+  if (m_next_id < 0 || material.size() != n || state.size() != n || id.size() != n ||
       m_index_of_id.size() != static_cast<std::size_t>(m_next_id))
     throw std::runtime_error("particle arrays of different lengths");
+  // Ids index m_index_of_id (permute, index_of): ids and an index that
+  // disagree would read and write out of bounds (found by run_file_fuzz).
+  for (std::size_t k = 0; k < n; ++k) {
+    if (id[k] < 0 || id[k] >= m_next_id ||
+        m_index_of_id[static_cast<std::size_t>(id[k])] != static_cast<std::int64_t>(k))
+      throw std::runtime_error("particle ids and their index disagree");
+    if (state[k] != ParticleState::free && state[k] != ParticleState::frozen)
+      throw std::runtime_error("a particle state that is neither free nor frozen");
+  }
+  for (const std::int64_t k : m_index_of_id)
+    if (k < -1 || k >= static_cast<std::int64_t>(n))
+      throw std::runtime_error("particle ids and their index disagree");
 }
 
 double kinetic_energy(const ParticleStore& s) {

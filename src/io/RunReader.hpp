@@ -35,7 +35,8 @@ public:
   bool has_spacetime() const;
   SpaceTime spacetime() const;
   std::string scene_text() const;
-  std::string scene_resolved() const; // JSON text (heapflow info --json)
+  std::string scene_resolved() const;                // JSON text (heapflow info --json)
+  const std::string& path() const { return m_path; } // run.h5
 
 private:
   std::string m_path;

@@ -26,15 +26,21 @@ void add_fill(const SceneSpec& s, std::size_t index, const FillSpec& f, Random& 
   // filled x first, then y, then z, so no two grains overlap.
   const double r_max = f.radius * (1.0 + f.polydispersity);
   const double a = 2.0 * r_max * 1.02; // [m]
-  std::int64_t n[3];
+  // Counted in double: a region of 1e6 m holds 1e25 sites, past int64 (found
+  // under UBSan by Fuzz.Scenes). A side needs at most `count` sites, so the
+  // sides cast to int64 are at most 1e8.
+  double sites[3];
   for (int d = 0; d < 3; ++d)
-    n[d] = static_cast<std::int64_t>(std::floor((f.region_max[d] - f.region_min[d]) / a));
-  const std::int64_t capacity = n[0] * n[1] * n[2];
-  if (capacity < f.count)
+    sites[d] = std::max(0.0, std::floor((f.region_max[d] - f.region_min[d]) / a));
+  const double capacity = sites[0] * sites[1] * sites[2];
+  if (!(capacity >= double(f.count)))
     throw InputError(fmt::format(
-        "{}: {}.count: {} grains do not fit: the region holds at most {} on a lattice of "
+        "{}: {}.count: {} grains do not fit: the region holds at most {:.6g} on a lattice of "
         "spacing {:.4g} m",
         f.where, key, f.count, capacity, a));
+  std::int64_t n[3];
+  for (int d = 0; d < 3; ++d)
+    n[d] = static_cast<std::int64_t>(std::min(sites[d], double(f.count)));
   for (std::int64_t k = 0; k < f.count; ++k) {
     const std::int64_t ix = k % n[0], iy = (k / n[0]) % n[1], iz = k / (n[0] * n[1]);
     ParticleInit p;

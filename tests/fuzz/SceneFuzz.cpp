@@ -18,6 +18,7 @@
 // over 1 GB is refused, exit 2) and are limited to 4 GiB of address space
 // (not under ASan, which reserves more), so anything else that asks for too
 // much memory fails the fuzz as std::bad_alloc (exit 4), not the machine.
+#include "FuzzChild.hpp"
 #include "core/Error.hpp"
 #include "scene/Build.hpp"
 #include "scene/SceneSpec.hpp"
@@ -43,12 +44,6 @@
 namespace {
 namespace fs = std::filesystem;
 using Rng = std::mt19937_64;
-
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAsan = true;
-#else
-constexpr bool kAsan = false;
-#endif
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -129,49 +124,6 @@ std::string mutate(const std::string& text, const std::vector<std::string>& corp
   }
 }
 
-// In the child: what heapflow's main would exit with for this scene.
-[[noreturn]] void try_scene(const std::string& text, std::int64_t steps) {
-  if (!kAsan) {
-    const rlim_t cap = rlim_t(4) << 30; // [bytes]
-    rlimit r{cap, cap};
-    setrlimit(RLIMIT_AS, &r);
-  }
-  alarm(10);
-  omp_set_num_threads(1);
-  hf::set_memory_limit(1e9); // as `heapflow run --max-memory 1`: bigger scenes are exit 2
-  int code = 0;
-  try {
-    const hf::SceneSpec spec = hf::load_scene_text(text, "mutant.toml");
-    hf::BuiltScene built = hf::build(spec);
-    built.sim->step(steps);
-  } catch (const hf::InputError&) {
-    code = 2;
-  } catch (const hf::RunError&) {
-    code = 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "internal error: %s\n", e.what());
-    code = 4;
-  }
-  std::fflush(stderr);
-  _exit(code);
-}
-
-// Runs one mutant in a child; "" if it ended as it may, else why not.
-std::string judge(const std::string& text, std::int64_t steps) {
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) try_scene(text, steps);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    return sig == SIGALRM ? "hang: over 10 s" : fmt::format("signal {} ({})", sig, strsignal(sig));
-  }
-  const int code = WEXITSTATUS(status);
-  if (code == 0 || code == 2 || code == 3) return "";
-  return code == 4 ? "exit 4: an internal error" : fmt::format("exit {} (a sanitizer?)", code);
-}
-
 std::vector<std::string> read_corpus(const std::vector<std::string>& paths) {
   std::vector<std::string> out;
   auto add = [&](const fs::path& p) {
@@ -198,40 +150,31 @@ std::vector<std::string> read_corpus(const std::vector<std::string>& paths) {
 } // namespace
 
 int main(int argc, char** argv) {
-  double seconds = 60;
-  std::uint64_t seed = 1;
-  std::int64_t steps = 200;
-  std::string keep = "fuzz-failures";
-  std::vector<std::string> paths;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool value = i + 1 < argc;
-    if (a == "--seconds" && value)
-      seconds = std::stod(argv[++i]);
-    else if (a == "--seed" && value)
-      seed = std::stoull(argv[++i]);
-    else if (a == "--steps" && value)
-      steps = std::stoll(argv[++i]);
-    else if (a == "--keep" && value)
-      keep = argv[++i];
-    else
-      paths.push_back(a);
-  }
+  const hf::fuzz::Args args = hf::fuzz::parse_args(argc, argv, 200);
+  const auto& [seconds, seed, steps, keep, paths] = args;
   const std::vector<std::string> corpus = read_corpus(paths);
   if (corpus.empty()) {
     std::fprintf(stderr, "scene_fuzz: no scene files in the paths given\n");
     return 2;
   }
   Rng rng(seed);
-  const auto start = std::chrono::steady_clock::now();
   std::size_t runs = 0, failures = 0;
-  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() <
-         seconds) {
+  hf::fuzz::Tally tally;
+  for (const hf::fuzz::Budget budget{seconds}; budget.left();) {
     std::string text = corpus[pick(rng, corpus.size())];
     for (std::size_t m = 0, n = 1 + pick(rng, 4); m < n; ++m)
       text = mutate(text, corpus, rng);
     ++runs;
-    const std::string why = judge(text, steps);
+    // As `heapflow run --max-memory 1`: a scene whose grains need over 1 GB
+    // is exit 2, so anything else that asks for too much fails as bad_alloc.
+    const std::string why = hf::fuzz::judge(
+        [&] {
+          hf::set_memory_limit(1e9);
+          const hf::SceneSpec spec = hf::load_scene_text(text, "mutant.toml");
+          hf::BuiltScene built = hf::build(spec);
+          built.sim->step(steps);
+        },
+        10, tally);
     if (why.empty()) continue;
     fs::create_directories(keep);
     const std::string file = fmt::format("{}/failure_{:03d}.toml", keep, failures++);
