@@ -28,6 +28,25 @@
 namespace hf {
 
 namespace {
+// Frames times grains, before the run starts: run.h5 must fit in what the
+// output's disk has free (docs/scene-format.md "Limits"). A full disk later
+// still stops a run cleanly; this says so before hours are spent, naming
+// the key to change.
+void check_frames_fit(const SceneSpec& spec, std::int64_t steps, std::int64_t frame_every,
+                      const std::string& out) {
+  const double frames = double(steps / frame_every) + 2; // the first, every interval, the last
+  const double grains = grains_at_most(spec).grains;
+  const double bytes = frames * grains * double(kFrameBytesPerGrain);
+  std::error_code err;
+  const auto space = std::filesystem::space(out, err);
+  if (err || bytes <= double(space.available)) return;
+  throw InputError(fmt::format("{}: output.frames_every_s: {:.3g} frames of up to {:.3g} grains "
+                               "would make run.h5 about {:.3g} GB, more than the {:.3g} GB free "
+                               "on the disk of {}; write frames less often",
+                               spec.file, frames, grains, bytes / 1e9,
+                               double(space.available) / 1e9, out));
+}
+
 // The first multiple of `every` after `done`, at most `total`; past the end
 // (total + 1) once done has reached total.
 std::int64_t next_multiple(std::int64_t done, std::int64_t every, std::int64_t total) {
@@ -77,6 +96,9 @@ nlohmann::json run_scene(const RunOptions& options) {
   const std::int64_t total = o.steps > 0 ? o.steps : built.derived.steps;
   if (!o.out.empty()) std::filesystem::create_directories(o.out);
   const auto steps_of = [&](double s) { return steps_in(s, sim.dt()); };
+
+  if (!o.out.empty() && spec.frames_every_s > 0)
+    check_frames_fit(spec, total - sim.step_count(), steps_of(spec.frames_every_s), o.out);
 
   SeriesStore series;
   auto observers = make_observers(spec, sim, series);

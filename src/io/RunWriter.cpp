@@ -246,8 +246,7 @@ void RunWriter::write_frame(const Simulation& sim) {
   if (m_p.fields) write_fields(g.get(), field_snapshot(sim, *m_p.fields));
   m_frames.push_back({sim.time(), n});
   m_last_frame_step = sim.step_count();
-  // Three xyz vectors, speed and radius as doubles, id, state and vertex.
-  m_unflushed_bytes += n * (11 * sizeof(double) + sizeof(std::int64_t) + 1 + sizeof(std::int32_t));
+  m_unflushed_bytes += kFrameBytesFixed + n * kFrameBytesPerGrain;
 
   if (m_p.on_frame) m_p.on_frame(f, m_frames.size() - 1);
 }

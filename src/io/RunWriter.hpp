@@ -23,13 +23,23 @@
 
 namespace hf {
 
+// A frame's bytes per grain as written, before compression: position,
+// velocity and angular velocity (3 doubles each), speed and radius, id
+// (int64), state (uint8) and the vertex list (int32).
+inline constexpr std::size_t kFrameBytesPerGrain = 11 * 8 + 8 + 1 + 4;
+// ... and its group, nine datasets' headers and attributes: a frame of one
+// grain took 3.7 kB of run.h5 (10,000 frames, 37 MB; session 18).
+inline constexpr std::size_t kFrameBytesFixed = 4096;
+
 struct RunWriterParams {
   std::string dir;
   std::int64_t frame_every_steps = 0; // 0: no frames
   std::int64_t flush_every_steps = 1; // series are written at least this often
   // ... and frames flushed once this many bytes of them are unflushed: a
-  // flush is a fixed cost (about 1 ms), 64 MiB is a second of a disk's writes.
-  std::size_t flush_every_bytes = std::size_t(64) << 20;
+  // flush is a fixed cost (about 1 ms); HDF5 holds what is unflushed in
+  // memory (1e5 one-grain frames: 197 MB resident with 64 MiB, 162 MB with
+  // 16 MiB; 95 MB without frames).
+  std::size_t flush_every_bytes = std::size_t(16) << 20;
   std::string scene_text;    // the scene file as read
   std::string resolved_json; // `heapflow info --json` of the scene
   // Called after each frame is written, with the frame and its index

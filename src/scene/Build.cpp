@@ -105,9 +105,9 @@ std::pair<double, std::string> hopper_grains_at_most(const SceneSpec& s) {
   return {fits, "hopper.region_max"};
 }
 
-// The most grains a scene holds (at the start, and what a hopper may add),
-// and the key that asks for most of them.
-void check_memory(const SceneSpec& s) {
+} // namespace
+
+GrainBound grains_at_most(const SceneSpec& s) {
   double grains = double(s.particles.size()), most = grains;
   std::string key = "particles";
   for (std::size_t k = 0; k < s.fills.size(); ++k) {
@@ -124,6 +124,12 @@ void check_memory(const SceneSpec& s) {
     grains += n;
     if (n > most) key = hopper_key;
   }
+  return {grains, key};
+}
+
+namespace {
+void check_memory(const SceneSpec& s) {
+  const auto [grains, key] = grains_at_most(s);
   const double need = grains * kBytesPerGrain, limit = memory_limit();
   if (need > limit)
     throw InputError(fmt::format("{}: {}: the scene's {:.3g} grains (at most, with what a "

@@ -36,6 +36,14 @@ BuiltScene build(const SceneSpec& spec);
 // Measured 490-494 bytes a grain on the benchmark scenes
 // (docs/performance.md); with the neighbour lists' slack, 600.
 inline constexpr double kBytesPerGrain = 600;
+// The most grains a scene holds at once: those it starts with, plus what a
+// hopper may insert (at most the channel below the hopper's top at packing
+// 0.74), and the key that asks for most of them (docs/scene-format.md).
+struct GrainBound {
+  double grains = 0;
+  std::string key;
+};
+GrainBound grains_at_most(const SceneSpec& spec);
 // The machine's physical memory unless set (`heapflow run --max-memory`) [bytes].
 double memory_limit();
 void set_memory_limit(double bytes);

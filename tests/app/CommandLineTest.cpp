@@ -131,6 +131,22 @@ TEST(CommandLine, MaxMemoryCountsTheGrainsAHopperWillInsert) {
       << refused.err;
 }
 
+// Frames times grains against the disk, before the run: ssh_quick with a
+// frame every step (3e5 frames of up to 2.8e4 grains, about 800 GB) is
+// refused naming output.frames_every_s; a frame every 0.1 s (101 frames,
+// 0.3 GB) runs.
+TEST(CommandLine, FramesThatWouldFillTheDiskAreRefusedNamingTheKey) {
+  const std::string scene = test::scene_path("ssh_quick");
+  const auto r =
+      test::heapflow("run " + scene + " --set output.frames_every_s=1e-6 --out /tmp/hf_cli_disk");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("output.frames_every_s: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("GB free on the disk of /tmp/hf_cli_disk"), std::string::npos) << r.err;
+  const auto ok = test::heapflow("run " + scene + " --steps 10 --quiet --out /tmp/hf_cli_disk");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
 TEST(CommandLine, ResumeWithoutACheckpointIsAOneLineError) {
   std::filesystem::create_directories("/tmp/hf_cli_empty_dir");
   std::filesystem::remove("/tmp/hf_cli_empty_dir/checkpoint.bin");

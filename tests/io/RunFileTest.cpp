@@ -408,7 +408,7 @@ TEST(RunFile, FramesAreFlushedByTimeAndBySizeNotOneFlushAFrame) {
     p.dir = dir;
     p.frame_every_steps = 1;
     p.flush_every_steps = 1'000'000;
-    const std::size_t frame_bytes = n * (11 * 8 + 8 + 1 + 4); // as RunWriter counts a frame
+    const std::size_t frame_bytes = 4096 + n * (11 * 8 + 8 + 1 + 4); // as RunWriter counts a frame
     p.flush_every_bytes = bounded ? 3 * frame_bytes : ~std::size_t(0);
     std::size_t flushes = 0;
     {
