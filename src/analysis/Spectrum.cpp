@@ -34,26 +34,44 @@ double tukey(std::size_t i, std::size_t n) {
   return e >= a ? 1.0 : 0.5 - 0.5 * std::cos(std::numbers::pi * e / a);
 }
 
-Spectrum spectrum(const SpaceTimeDiagram& d, Window window, std::size_t pad) {
-  Spectrum s;
-  s.nt2 = padded(d.nt, pad);
-  s.nx2 = padded(d.nx, pad);
-  s.nk = s.nx2 / 2 + 1;
-  std::vector<double> in(s.nt2 * s.nx2, 0.0);
-  for (std::size_t k = 0; k < d.nt; ++k) {
-    const double wt = window(k, d.nt);
-    for (std::size_t b = 0; b < d.nx; ++b) {
-      const double wx = window(b, d.nx);
-      in[k * s.nx2 + b] = d.d[k * d.nx + b] * wt * wx;
-    }
-  }
-  s.f.resize(s.nt2 * s.nk);
+SpectrumMaker::SpectrumMaker(std::size_t nt, std::size_t nx, Window window, std::size_t pad)
+    : m_nt(nt), m_nx(nx), m_wt(nt), m_wx(nx) {
+  for (std::size_t k = 0; k < nt; ++k)
+    m_wt[k] = window(k, nt);
+  for (std::size_t b = 0; b < nx; ++b)
+    m_wx[b] = window(b, nx);
+  m_s.nt2 = padded(nt, pad);
+  m_s.nx2 = padded(nx, pad);
+  m_s.nk = m_s.nx2 / 2 + 1;
+  m_in.assign(m_s.nt2 * m_s.nx2, 0.0); // the padding stays zero: r2c keeps its input
+  m_s.f.resize(m_s.nt2 * m_s.nk);
   // FFTW's planner is not thread-safe; analysis runs on one thread.
-  fftw_plan plan = fftw_plan_dft_r2c_2d(int(s.nt2), int(s.nx2), in.data(),
-                                        reinterpret_cast<fftw_complex*>(s.f.data()), FFTW_ESTIMATE);
-  fftw_execute(plan);
-  fftw_destroy_plan(plan);
-  return s;
+  m_plan = fftw_plan_dft_r2c_2d(int(m_s.nt2), int(m_s.nx2), m_in.data(),
+                                reinterpret_cast<fftw_complex*>(m_s.f.data()), FFTW_ESTIMATE);
+}
+
+SpectrumMaker::~SpectrumMaker() {
+  fftw_destroy_plan(static_cast<fftw_plan>(m_plan));
+}
+
+Spectrum& SpectrumMaker::operator()(const SpaceTimeDiagram& d) {
+  if (d.nt != m_nt || d.nx != m_nx || d.d.size() < m_nt * m_nx)
+    throw std::invalid_argument("spectrum: the diagram is not the size the maker was made for");
+  for (std::size_t k = 0; k < m_nt; ++k) {
+    const double wt = m_wt[k];
+    const double* row = d.d.data() + k * m_nx;
+    double* to = m_in.data() + k * m_s.nx2;
+    for (std::size_t b = 0; b < m_nx; ++b)
+      to[b] = row[b] * wt * m_wx[b];
+  }
+  fftw_execute(static_cast<fftw_plan>(m_plan));
+  return m_s;
+}
+
+Spectrum spectrum(const SpaceTimeDiagram& d, Window window, std::size_t pad) {
+  SpectrumMaker make(d.nt, d.nx, window, pad);
+  make(d);
+  return make.take();
 }
 
 // Power along the line omega = -v k for the direction a [rad]: in normalised

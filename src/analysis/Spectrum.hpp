@@ -34,6 +34,30 @@ struct Spectrum {
 // rows = padded t (nt2), columns = nx2 / 2 + 1.
 Spectrum spectrum(const SpaceTimeDiagram& d, Window window = hann, std::size_t pad = 2);
 
+// The same spectrum for many diagrams of one size (the detection's
+// surrogates): the window's values, the zero-padded input and FFTW's plan
+// are made once. Before it, each of 200 surrogates of a paper channel's
+// diagram allocated and zeroed a 134 MB input, planned its own transform
+// and recomputed two cosines per element. Bit-identical to spectrum(): the
+// same values in buffers of the same kind, the same transform.
+class SpectrumMaker {
+public:
+  SpectrumMaker(std::size_t nt, std::size_t nx, Window window, std::size_t pad);
+  ~SpectrumMaker();
+  SpectrumMaker(const SpectrumMaker&) = delete;
+  SpectrumMaker& operator=(const SpectrumMaker&) = delete;
+  // The spectrum of d (nt x nx, as constructed), valid until the next call.
+  Spectrum& operator()(const SpaceTimeDiagram& d);
+  // The last spectrum, handed over; the maker must not be called again.
+  Spectrum take() { return std::move(m_s); }
+
+private:
+  std::size_t m_nt, m_nx;
+  std::vector<double> m_wt, m_wx, m_in;
+  Spectrum m_s;
+  void* m_plan = nullptr; // fftw_plan, kept out of this header
+};
+
 // Divides each omega row by the square root of its mean power over k > 0,
 // so that every temporal frequency weighs alike in the angular scan. A
 // travelling family keeps its power on its line; slow fluctuations common

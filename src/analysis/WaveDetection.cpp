@@ -30,8 +30,8 @@ struct SideStat {
 // periods) and of the temporal Nyquist fold, not a speed. A ratio to the
 // total power would not do either: a strong family on the other side,
 // spread over all directions in the surrogates, raises their floor here.
-std::pair<SideStat, SideStat> side_stats(const SpaceTimeDiagram& d) {
-  Spectrum s = spectrum(d, hann, 1);
+std::pair<SideStat, SideStat> side_stats(const SpaceTimeDiagram& d, SpectrumMaker& make) {
+  Spectrum& s = make(d);
   whiten_in_time(s);
   auto side = [&](int sign) {
     std::vector<double> p = scan_side(s, sign, kScanStepDeg);
@@ -58,7 +58,7 @@ std::pair<SideStat, SideStat> side_stats(const SpaceTimeDiagram& d) {
 class Surrogates {
 public:
   explicit Surrogates(const SpaceTimeDiagram& d)
-      : m_d(d), m_nf(d.nt / 2 + 1), m_spec(m_nf * d.nx), m_out(d.nt * d.nx) {
+      : m_d(d), m_surrogate(d), m_nf(d.nt / 2 + 1), m_spec(m_nf * d.nx), m_out(d.nt * d.nx) {
     std::vector<double> in(d.d.begin(), d.d.begin() + std::ptrdiff_t(d.nt * d.nx));
     const int n[] = {int(d.nt)};
     // Columns are strided by nx in the row-major diagram.
@@ -76,7 +76,9 @@ public:
   Surrogates(const Surrogates&) = delete;
   Surrogates& operator=(const Surrogates&) = delete;
 
-  SpaceTimeDiagram next(Random& rng) {
+  // The next surrogate, valid until the next call (one copy of the diagram
+  // is kept, not one per surrogate).
+  const SpaceTimeDiagram& next(Random& rng) {
     const std::size_t last = m_d.nt % 2 == 0 ? m_nf - 1 : m_nf; // the Nyquist term stays
     for (std::size_t m = 0; m < m_nf; ++m)
       for (std::size_t b = 0; b < m_d.nx; ++b) {
@@ -89,15 +91,15 @@ public:
         m_work[q] = m_spec[q] * std::polar(1.0, phase);
       }
     fftw_execute(m_inv); // c2r overwrites its input: m_work is refilled each time
-    SpaceTimeDiagram s = m_d;
     const double scale = 1.0 / double(m_d.nt);
     for (std::size_t q = 0; q < m_out.size(); ++q)
-      s.d[q] = m_out[q] * scale;
-    return s;
+      m_surrogate.d[q] = m_out[q] * scale;
+    return m_surrogate;
   }
 
 private:
   const SpaceTimeDiagram& m_d;
+  SpaceTimeDiagram m_surrogate;
   std::size_t m_nf;
   std::vector<std::complex<double>> m_spec, m_work;
   std::vector<double> m_out;
@@ -141,12 +143,13 @@ Detections detect_families(const SpaceTimeDiagram& d, std::size_t surrogates, do
   Detections out;
   out.surrogates = std::max<std::size_t>(surrogates, 20);
   out.alpha = alpha;
-  const auto [down, up] = side_stats(d);
+  SpectrumMaker spectra(d.nt, d.nx, hann, 1);
+  const auto [down, up] = side_stats(d, spectra);
   Surrogates make(d);
   Random rng(seed);
   std::vector<double> peaks_down, peaks_up;
   for (std::size_t n = 0; n < out.surrogates; ++n) {
-    const auto [sd, su] = side_stats(make.next(rng));
+    const auto [sd, su] = side_stats(make.next(rng), spectra);
     peaks_down.push_back(sd.peak);
     peaks_up.push_back(su.peak);
   }
