@@ -22,6 +22,15 @@ namespace hf {
 namespace {
 namespace fs = std::filesystem;
 
+nlohmann::json read_json_file(const fs::path& p) {
+  std::ifstream in(p);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw RunError(fmt::format("{}: not JSON ({})", p.string(), e.what()));
+  }
+}
+
 // A point of the channel scenes at width W and rate Q; the hopper's box must
 // span the gap, so its y extent follows W.
 ReproPoint channel_point(const std::string& name, const std::string& scene, double w, double q,
@@ -90,12 +99,23 @@ ReproPlan full_plan() {
   p.points[4].sets.push_back("time.duration=11");
   for (auto& pt : p.points)
     pt.first_seed = 1;
+  // Expected wall time of a run on one thread, for the order of the runs
+  // (plan_jobs): W10/225 and W20/650 as this plan's first study measured them
+  // (2026-12-18: 776-931 s, 1,431 s); the others scaled from W10/225 by
+  // grains x simulated time, with the grains the first full study ended with.
+  const double per_grain_s = 830.0 / (15.8e3 * 20); // [s per grain and simulated second]
+  const double grains[] = {15.8e3, 50.4e3, 10.4e3, 7.2e3, 18.5e3, 18.7e3};
+  const double seconds[] = {20, 8, 20, 17, 11, 20};
+  for (std::size_t k = 0; k < p.points.size(); ++k)
+    p.points[k].cost_s = per_grain_s * grains[k] * seconds[k];
+  p.points[1].cost_s = 1430;
   // The stiffness check at the smallest channel: the paper's k_n takes
   // sqrt(10) times as many steps, so there it costs least (7e3 grains).
   ReproPoint stiff = p.points[3];
   stiff.name = "w10_q120_kn4e4";
   stiff.sets.push_back("contact.k_n=4e4"); // the paper's; after the levers, so it wins
   stiff.role = "stiffness";
+  stiff.cost_s *= std::sqrt(10.0); // sqrt(10) times the steps
   stiff.against = "w10_q120";
   ReproPoint theta = p.points[0];
   theta.name = "w10_q225_theta40";
@@ -104,6 +124,7 @@ ReproPlan full_plan() {
   theta.against = "w10_q225";
   theta.paper_channel = false;
   theta.seeds = 2;
+  theta.cost_s = per_grain_s * 13.1e3 * 20;
   ReproPoint length = p.points[0];
   length.name = "w10_q225_l150";
   length.sets.push_back("channel.length=0.6"); // L = 150 R
@@ -111,6 +132,7 @@ ReproPlan full_plan() {
   length.against = "w10_q225";
   length.paper_channel = false;
   length.seeds = 2;
+  length.cost_s = per_grain_s * 9.3e3 * 20;
   p.points.insert(p.points.begin() + 4, stiff); // right after the point it checks
   p.points.insert(p.points.end(), {theta, length});
   return p;
@@ -142,14 +164,26 @@ ReproPlan reproduce_plan(bool quick) {
   return quick ? quick_plan() : full_plan();
 }
 
+namespace {
+// A kept result must come from the job the plan would run now.
+void check_kept(const fs::path& kept, const PoolJob& job) {
+  const fs::path run = kept / "run.json";
+  if (!fs::exists(run)) return; // results of a version that did not keep run.json
+  const auto j = read_json_file(run);
+  if (j.contains("sets") && j["sets"] != nlohmann::json(job.sets))
+    throw RunError(fmt::format("{}: kept with the settings {}, but this plan runs it with {}; "
+                               "give --results another folder for this plan",
+                               run.string(), j["sets"].dump(), nlohmann::json(job.sets).dump()));
+}
+} // namespace
+
 std::vector<PoolJob> plan_jobs(const ReproPlan& plan, const std::string& out,
                                const std::string& results,
                                const std::function<std::string(const std::string&)>& scene_file) {
-  std::vector<PoolJob> jobs;
+  std::vector<std::pair<double, PoolJob>> jobs;
   for (const auto& p : plan.points)
     for (int k = 0; k < p.seeds; ++k) {
       const std::int64_t seed = p.first_seed + k;
-      if (fs::exists(fs::path(results) / seed_folder(p, seed) / "analysis.json")) continue;
       PoolJob j;
       j.scene = scene_file(p.scene);
       j.sets = {"scene.seed=" + std::to_string(seed)};
@@ -157,9 +191,19 @@ std::vector<PoolJob> plan_jobs(const ReproPlan& plan, const std::string& out,
       j.sets.insert(j.sets.end(), p.sets.begin(), p.sets.end());
       j.dir = (fs::path(out) / seed_folder(p, seed)).string();
       j.analyze = true;
-      jobs.push_back(j);
+      const fs::path kept = fs::path(results) / seed_folder(p, seed);
+      if (fs::exists(kept / "analysis.json")) {
+        check_kept(kept, j);
+        continue;
+      }
+      jobs.emplace_back(p.cost_s, j);
     }
-  return jobs;
+  std::stable_sort(jobs.begin(), jobs.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<PoolJob> sorted;
+  for (auto& [cost, j] : jobs)
+    sorted.push_back(std::move(j));
+  return sorted;
 }
 
 void keep_results(const PoolJob& job, const std::string& out, const std::string& results,
@@ -188,11 +232,6 @@ void keep_results(const PoolJob& job, const std::string& out, const std::string&
 
 namespace hf {
 namespace {
-
-nlohmann::json read_json_file(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 
 // The statistics of one quantity in an ensemble summary, or nullopt.
 struct Stat {

@@ -35,6 +35,10 @@ struct ReproPoint {
   std::string role = "sweep"; // sweep | stiffness | theta | length
   std::string against;        // for a check: the sweep point it is compared with
   bool paper_channel = false; // one of the paper's Fig. 2b channels
+  // The expected wall time of one run on one thread [s]; plan_jobs starts the
+  // longest first, so that the last runs of a sitting are short and no slot
+  // idles for long while the other finishes (longest-processing-time first).
+  double cost_s = 1;
 };
 
 struct ReproPlan {
@@ -48,8 +52,10 @@ struct ReproPlan {
 ReproPlan reproduce_plan(bool quick);
 
 // The pool jobs of a plan: one per point and seed, into OUT/<point>/seed_<s>/,
-// analysed; `scene_file(name)` resolves a scene name. Jobs whose result is in
-// `results` already are left out.
+// analysed; `scene_file(name)` resolves a scene name; the costliest first.
+// Jobs whose result is in `results` already are left out; a kept result made
+// with other settings than the plan's (another plan's folder) is a RunError
+// naming it, so that one study never mixes two plans.
 std::vector<PoolJob> plan_jobs(const ReproPlan& plan, const std::string& out,
                                const std::string& results,
                                const std::function<std::string(const std::string&)>& scene_file);

@@ -6,6 +6,7 @@
 #include "app/Ensemble.hpp"
 #include "app/Summary.hpp"
 #include "app/Verdicts.hpp"
+#include "core/Error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,55 @@ TEST(ReproducePlan, KeptResultsAreNotRunAgainAndOnlySweepPointsGiveRows) {
   EXPECT_DOUBLE_EQ(study["rows"][0]["tau_s"].get<double>(), 3.0);
   const auto claims = judge_study(study, 0.008);
   EXPECT_EQ(claims.back()["verdict"].get<std::string>().rfind("cannot tell", 0), 0u);
+}
+
+// Longest first: the sweep point's one seed (cost 10) before the check's two
+// (cost 30), the check's seeds in their order.
+TEST(ReproducePlan, CostliestRunsStartFirst) {
+  ReproPlan plan;
+  ReproPoint cheap;
+  cheap.name = "cheap";
+  cheap.seeds = 1;
+  cheap.cost_s = 10;
+  ReproPoint dear = cheap;
+  dear.name = "dear";
+  dear.seeds = 2;
+  dear.cost_s = 30;
+  plan.points = {cheap, dear};
+  const auto jobs = plan_jobs(plan, "/tmp/out", "/tmp/hf_no_results_here",
+                              [](const std::string& s) { return s; });
+  ASSERT_EQ(jobs.size(), 3u);
+  EXPECT_EQ(jobs[0].dir, "/tmp/out/dear/seed_1");
+  EXPECT_EQ(jobs[1].dir, "/tmp/out/dear/seed_2");
+  EXPECT_EQ(jobs[2].dir, "/tmp/out/cheap/seed_1");
+}
+
+// A results folder kept by another plan (another run length here) is refused,
+// naming the file, rather than mixed into this plan's study.
+TEST(ReproducePlan, AResultKeptWithOtherSettingsIsRefused) {
+  const std::string results = "/tmp/hf_reproduce_other_plan_test";
+  fs::remove_all(results);
+  ReproPlan plan;
+  ReproPoint p;
+  p.name = "w10_q150";
+  p.seeds = 1;
+  p.sets = {"time.duration=11"};
+  plan.points = {p};
+  fs::create_directories(results + "/w10_q150/seed_1");
+  write_json_atomically(results + "/w10_q150/seed_1/analysis.json", analysis(3, 53, 0.2));
+  nlohmann::json run = {{"sets", {"scene.seed=1", "time.duration=20"}}};
+  write_json_atomically(results + "/w10_q150/seed_1/run.json", run);
+  auto jobs = [&] { return plan_jobs(plan, "/tmp/out", results, [](auto s) { return s; }); };
+  try {
+    jobs();
+    FAIL() << "a result of another plan was taken";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("w10_q150/seed_1/run.json"), std::string::npos)
+        << e.what();
+  }
+  run["sets"] = {"scene.seed=1", "time.duration=11"}; // the plan's own: kept, not run
+  write_json_atomically(results + "/w10_q150/seed_1/run.json", run);
+  EXPECT_TRUE(jobs().empty());
 }
 
 // Three seeds of one point give no line, whatever their R^2: the fit of
