@@ -125,6 +125,7 @@ void RunWriter::read_state(std::istream& in) {
     read_pod(in, count);
     f.count = count;
   }
+  m_frames_at_reopen = m_frames.size();
   reconcile();
 }
 
@@ -144,27 +145,59 @@ void RunWriter::reconcile() {
     h5::check(H5Ldelete(frames.get(), name.c_str(), H5P_DEFAULT), "drop a later frame");
   }
   // Series: keep the rows the checkpoint's store holds; write_series() appends the rest.
-  for (const auto& [name, ser] : m_series.series()) {
-    h5::Handle parent = h5::open_group(m_file.get(), "series");
-    if (H5Lexists(parent.get(), name.c_str(), H5P_DEFAULT) <= 0) continue;
-    h5::Handle g = h5::open_group(parent.get(), name);
-    const hsize_t keep = ser.t.size();
-    m_series_sets.emplace(name, SeriesSets{h5::AppendableDoubles::open(g.get(), "t", keep),
-                                           h5::AppendableDoubles::open(g.get(), "value", keep)});
-  }
-  for (const auto& [name, grid] : m_series.grids()) {
-    const GridPlace at = grid_place(name);
-    h5::Handle parent = h5::open_group(m_file.get(), at.parent);
-    if (H5Lexists(parent.get(), at.group.c_str(), H5P_DEFAULT) <= 0) continue;
-    h5::Handle g = h5::open_group(parent.get(), at.group);
-    const hsize_t keep = grid.t.size();
-    m_grid_sets.emplace(name, GridSets{h5::AppendableDoubles::open(g.get(), "t", keep),
-                                       h5::AppendableDoubles::open(g.get(), at.rows, keep)});
-  }
+  std::map<std::string, hsize_t> series_rows, grid_rows;
+  for (const auto& [name, ser] : m_series.series())
+    series_rows[name] = ser.t.size();
+  for (const auto& [name, grid] : m_series.grids())
+    grid_rows[name] = grid.t.size();
+  open_series_sets(series_rows, grid_rows);
   if (m_p.fields) write_field_grid(m_file.get(), *m_p.fields);
   // Rows the file lacks (written to the store after the last flush) follow now.
   write_series();
   flush();
+}
+
+// Opens the series' datasets that the file holds, keeping the given rows.
+void RunWriter::open_series_sets(const std::map<std::string, hsize_t>& series_rows,
+                                 const std::map<std::string, hsize_t>& grid_rows) {
+  h5::Handle series = h5::open_group(m_file.get(), "series");
+  for (const auto& [name, keep] : series_rows) {
+    if (H5Lexists(series.get(), name.c_str(), H5P_DEFAULT) <= 0) continue;
+    h5::Handle g = h5::open_group(series.get(), name);
+    m_series_sets.emplace(name, SeriesSets{h5::AppendableDoubles::open(g.get(), "t", keep),
+                                           h5::AppendableDoubles::open(g.get(), "value", keep)});
+  }
+  for (const auto& [name, keep] : grid_rows) {
+    const GridPlace at = grid_place(name);
+    h5::Handle parent = h5::open_group(m_file.get(), at.parent);
+    if (H5Lexists(parent.get(), at.group.c_str(), H5P_DEFAULT) <= 0) continue;
+    h5::Handle g = h5::open_group(parent.get(), at.group);
+    m_grid_sets.emplace(name, GridSets{h5::AppendableDoubles::open(g.get(), "t", keep),
+                                       h5::AppendableDoubles::open(g.get(), at.rows, keep)});
+  }
+}
+
+// Closes run.h5 and opens it again, just after a flush. HDF5 keeps, for as
+// long as a file is open, structures that grow with the objects written to
+// it (free-space sections, skip lists of its cache; heaptrack, one-grain
+// frames: 27 MB at 3e4 frames, 48 MB at 2e5): a close drops them.
+void RunWriter::reopen_file() {
+  std::map<std::string, hsize_t> series_rows, grid_rows;
+  for (const auto& [name, sets] : m_series_sets)
+    series_rows[name] = sets.t.rows();
+  for (const auto& [name, sets] : m_grid_sets)
+    grid_rows[name] = sets.t.rows();
+  m_series_sets.clear();
+  m_grid_sets.clear();
+  const std::string path = m_p.dir + "/run.h5";
+  h5::check(H5Fclose(m_file.release()), ("close " + path).c_str());
+  H5garbage_collect();
+  h5::Handle fapl = file_access();
+  m_file = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose,
+                      ("open " + path + " again").c_str());
+  open_series_sets(series_rows, grid_rows);
+  m_frames_at_reopen = m_frames.size();
+  ++m_reopens;
 }
 
 // A close at the end of a run leaves the file whole: the frames written since
@@ -310,6 +343,7 @@ void RunWriter::flush() {
   write_xdmf();
   m_unflushed_bytes = 0;
   ++m_flushes;
+  if (m_frames.size() - m_frames_at_reopen >= m_p.frames_per_open) reopen_file();
 }
 
 // Only the frames since the last flush are added to the indexes, unless they

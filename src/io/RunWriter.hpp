@@ -4,10 +4,11 @@
 // grid h(x, t). It is an observer placed after the others, so it writes the
 // rows they have just appended. The file is flushed, and the XDMF indexes
 // extended, every flush_every_steps and whenever the frames written since the
-// last flush reach flush_every_bytes (so memory and the work per frame stay
-// bounded for any number of frames), and before every checkpoint (so a
-// checkpoint never names a frame the file may lose). A run killed with
-// SIGKILL leaves a file that opens and holds everything up to the last flush.
+// last flush reach flush_every_bytes (so the work per frame, and what HDF5
+// holds unflushed, stay bounded for any number of frames), and before every
+// checkpoint (so a checkpoint never names a frame the file may lose). A run
+// killed with SIGKILL leaves a file that opens and holds everything up to the
+// last flush.
 #include "io/FrameView.hpp"
 #include "io/H5Handle.hpp"
 #include "io/XdmfIndex.hpp"
@@ -38,8 +39,16 @@ struct RunWriterParams {
   // ... and frames flushed once this many bytes of them are unflushed: a
   // flush is a fixed cost (about 1 ms); HDF5 holds what is unflushed in
   // memory (1e5 one-grain frames: 197 MB resident with 64 MiB, 162 MB with
-  // 16 MiB; 95 MB without frames).
+  // 16 MiB; 95 MB without frames). Memory still grows by about 120 B a frame
+  // (3e5 frames: 174 MB), some 3 % of a one-grain frame's bytes on disk: the
+  // frame list (16 B, also in each checkpoint) and /frames' link names, which
+  // HDF5 holds whole.
   std::size_t flush_every_bytes = std::size_t(16) << 20;
+  // run.h5 is closed and opened again at the first flush after this many
+  // frames: HDF5 keeps, while a file is open, structures that grow with the
+  // objects written (1e5 one-grain frames: 162 MB resident without, 150 MB
+  // with; 3e5: 205 and 174 MB). A reopen costs about a millisecond.
+  std::size_t frames_per_open = 2000;
   std::string scene_text;    // the scene file as read
   std::string resolved_json; // `heapflow info --json` of the scene
   // Called after each frame is written, with the frame and its index
@@ -70,6 +79,7 @@ public:
   void sync(std::int64_t step);
   std::size_t frames_written() const { return m_frames.size(); }
   std::size_t flushes() const { return m_flushes; } // since this writer opened the file
+  std::size_t reopens() const { return m_reopens; } // closes and opens since then
 
 private:
   void write_frame(const Simulation& sim);
@@ -79,6 +89,10 @@ private:
   void flush();
   // After a resume: drop frames and series rows written after the checkpoint.
   void reconcile();
+  void open_series_sets(const std::map<std::string, hsize_t>& series_rows,
+                        const std::map<std::string, hsize_t>& grid_rows);
+  void reopen_file();
+  std::size_t m_frames_at_reopen = 0, m_reopens = 0;
 
   struct FrameInfo {
     double time;

@@ -112,7 +112,10 @@ void XmlIndex::append(const std::string& entries) {
   if (fd < 0)
     throw RunError(
         fmt::format("{}: cannot append to {}: {}", m_path, m_what, std::strerror(errno)));
-  const bool ok = pwrite_all(fd, entries + kIndexTail, m_tail_at);
+  // Two writes, not one of entries + tail: a flush's entries are several MB
+  // (1.8 kB a frame), and the joined copy was the run's largest allocation.
+  const bool ok =
+      pwrite_all(fd, entries, m_tail_at) && pwrite_all(fd, kIndexTail, m_tail_at + entries.size());
   const int err = errno;
   if (!ok) {
     const std::string tail = kIndexTail;

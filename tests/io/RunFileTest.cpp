@@ -1,6 +1,7 @@
 // DIR/run.h5 and DIR/run.xdmf: the layout of docs/data-format.md, the XDMF
 // index matching the frames, and a file that survives SIGKILL.
 #include "io/Checkpoint.hpp"
+#include "io/RunReader.hpp"
 #include "io/RunWriter.hpp"
 #include "support/TestSupport.hpp"
 
@@ -427,6 +428,66 @@ TEST(RunFile, FramesAreFlushedByTimeAndBySizeNotOneFlushAFrame) {
     EXPECT_EQ(frame_count(f), 30u); // the close wrote the rest
     H5Fclose(f);
   }
+}
+
+// Closing run.h5 and opening it again between flushes (frames_per_open)
+// loses nothing: with a reopen every 2 frames and a flush every 3 frames'
+// bytes, the file holds what one kept open holds, frame for frame and row
+// for row, and its series go on growing after each reopen.
+TEST(RunFile, ReopeningTheFileBetweenFlushesKeepsEveryFrameAndRow) {
+  auto write = [](const std::string& dir, std::size_t frames_per_open) {
+    std::filesystem::remove_all(dir);
+    BuiltScene built = test::build_scene("settle_box");
+    Simulation& sim = *built.sim;
+    SeriesStore series;
+    RunWriterParams p;
+    p.dir = dir;
+    p.frame_every_steps = 1;
+    p.flush_every_steps = 1'000'000;
+    p.flush_every_bytes = 3 * (4096 + sim.particles().size() * (11 * 8 + 8 + 1 + 4));
+    p.frames_per_open = frames_per_open;
+    RunWriter writer(p, series);
+    for (int step = 0; step < 20; ++step) {
+      series.append("kinetic", sim.time(), double(step));
+      series.append_row("profile", {0.0, 1.0}, sim.time(), {double(step), -double(step)});
+      writer.observe(sim);
+      sim.step(1);
+    }
+    writer.finish(sim);
+    return writer.reopens();
+  };
+  EXPECT_EQ(write("/tmp/hf_reopen_kept", ~std::size_t(0)), 0u);
+  EXPECT_GE(write("/tmp/hf_reopen_often", 2), 5u); // a flush every 3 frames
+  {
+    const RunReader kept("/tmp/hf_reopen_kept"), often("/tmp/hf_reopen_often");
+    ASSERT_EQ(often.frame_count(), 21u); // 20 observed and the final state
+    ASSERT_EQ(kept.frame_count(), often.frame_count());
+    for (std::size_t k = 0; k < kept.frame_count(); ++k) {
+      EXPECT_EQ(kept.frame(k).position, often.frame(k).position) << k;
+      EXPECT_EQ(kept.frame(k).time, often.frame(k).time) << k;
+    }
+    const Series a = kept.series("kinetic"), b = often.series("kinetic");
+    ASSERT_EQ(b.value.size(), 20u);
+    EXPECT_EQ(a.t, b.t);
+    EXPECT_EQ(a.value, b.value);
+  } // the readers close the files
+  // The profile's rows, appended to a dataset opened again after each reopen.
+  const hid_t f = H5Fopen("/tmp/hf_reopen_often/run.h5", H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t d = H5Dopen2(f, "profiles/profile/value", H5P_DEFAULT);
+  ASSERT_GE(d, 0);
+  const hid_t space = H5Dget_space(d);
+  hsize_t dims[2] = {0, 0};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  std::vector<double> rows(dims[0] * dims[1]);
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  ASSERT_EQ(dims[0], 20u);
+  ASSERT_EQ(dims[1], 2u);
+  for (std::size_t k = 0; k < 20; ++k)
+    EXPECT_EQ(rows[2 * k + 1], -double(k)) << k;
 }
 
 // A full disk, as a file-size limit: prlimit --fsize, with SIGXFSZ ignored so
