@@ -192,4 +192,12 @@ void AppendableDoubles::append(const double* rows, hsize_t count) {
   m_rows += count;
 }
 
+std::vector<hsize_t> dims(hid_t group, const char* set) {
+  Handle d(H5Dopen2(group, set, H5P_DEFAULT), H5Dclose, set);
+  Handle space(H5Dget_space(d.get()), H5Sclose, "read a dataspace");
+  std::vector<hsize_t> out(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space.get())));
+  H5Sget_simple_extent_dims(space.get(), out.data(), nullptr);
+  return out;
+}
+
 } // namespace hf::h5

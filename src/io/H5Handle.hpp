@@ -58,6 +58,9 @@ inline void check(herr_t status, const char* what) {
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);
 
+// The shape of the dataset `set` in `group`.
+std::vector<hsize_t> dims(hid_t group, const char* set);
+
 // A fixed-size dataset of doubles, shape dims: chunked and deflated, or
 // compact when at most 8 KiB.
 void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data,

@@ -63,12 +63,15 @@ void write_vertex_list(hid_t frame, std::size_t n) {
 // with evictions off it held every frame's metadata and walked all of it at
 // each flush (1,000 frames of one grain: 326 MB resident and 36 s, against
 // 113 MB and 6.8 s with evictions and the appended index). The format is
-// capped at 1.8's: the 1.10 superblock (version 3) marks a file "open for
-// writing" and then refuses to open it after a crash until `h5clear -s`.
+// 1.8's, no older: its groups keep link names in a fractal heap, where the
+// older symbol table's name heap is loaded whole (16 B a frame, for as long
+// as the run). And no newer: the 1.10 superblock (version 3) marks a file
+// "open for writing" and then refuses to open it after a crash until
+// `h5clear -s`.
 h5::Handle file_access() {
   h5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "create a file access list");
   h5::use_undo_log(fapl.get()); // each flush all or nothing: io/UndoLog.hpp
-  h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_EARLIEST, H5F_LIBVER_V18),
+  h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18),
             "set the file format");
   // No file lock: h5dump or h5py may read the file while the run writes it
   // (they see it as of the last flush).
@@ -105,27 +108,34 @@ RunWriter::RunWriter(const RunWriterParams& p, const SeriesStore& series, bool r
   flush();
 }
 
+// The writer's state in a checkpoint: the last frame's step and the frame
+// count, after a marker. Versions before it wrote the count and every frame's
+// time and grain count, which grew the checkpoint (and the memory holding it)
+// with the frames; read_state still reads that form.
+constexpr std::uint64_t kFrameCountOnly = ~std::uint64_t(0);
+
 void RunWriter::write_state(std::ostream& out) const {
   write_pod(out, m_last_frame_step);
-  write_pod(out, static_cast<std::uint64_t>(m_frames.size()));
-  for (const auto& f : m_frames) {
-    write_pod(out, f.time);
-    write_pod(out, static_cast<std::uint64_t>(f.count));
-  }
+  write_pod(out, kFrameCountOnly);
+  write_pod(out, static_cast<std::uint64_t>(m_frame_count));
 }
 
 void RunWriter::read_state(std::istream& in) {
   read_pod(in, m_last_frame_step);
   std::uint64_t n = 0;
   read_pod(in, n);
-  m_frames.resize(n);
-  for (auto& f : m_frames) {
-    std::uint64_t count = 0;
-    read_pod(in, f.time);
-    read_pod(in, count);
-    f.count = count;
+  if (n == kFrameCountOnly) {
+    read_pod(in, n);
+  } else {
+    for (std::uint64_t k = 0; k < n; ++k) { // the older form's frame list
+      double time = 0;
+      std::uint64_t count = 0;
+      read_pod(in, time);
+      read_pod(in, count);
+    }
   }
-  m_frames_at_reopen = m_frames.size();
+  m_frame_count = m_frames_at_reopen = static_cast<std::size_t>(n);
+  m_unindexed.clear();
   reconcile();
 }
 
@@ -134,12 +144,12 @@ void RunWriter::reconcile() {
   h5::Handle frames = h5::open_group(m_file.get(), "frames");
   // A file begun by a version without vertex lists gets them now, so the
   // index stays readable.
-  for (std::size_t k = 0; k < m_frames.size(); ++k) {
+  for (std::size_t k = 0; k < m_frame_count; ++k) {
     h5::Handle g = h5::open_group(frames.get(), frame_name(k));
     if (H5Lexists(g.get(), "vertex", H5P_DEFAULT) <= 0)
-      write_vertex_list(g.get(), m_frames[k].count);
+      write_vertex_list(g.get(), h5::dims(g.get(), "radius").at(0));
   }
-  for (std::size_t k = m_frames.size();; ++k) {
+  for (std::size_t k = m_frame_count;; ++k) {
     const std::string name = frame_name(k);
     if (H5Lexists(frames.get(), name.c_str(), H5P_DEFAULT) <= 0) break;
     h5::check(H5Ldelete(frames.get(), name.c_str(), H5P_DEFAULT), "drop a later frame");
@@ -196,7 +206,7 @@ void RunWriter::reopen_file() {
   m_file = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose,
                       ("open " + path + " again").c_str());
   open_series_sets(series_rows, grid_rows);
-  m_frames_at_reopen = m_frames.size();
+  m_frames_at_reopen = m_frame_count;
   ++m_reopens;
 }
 
@@ -265,7 +275,7 @@ void RunWriter::write_frame(const Simulation& sim) {
   const FrameView f = frame_view(sim);
   const std::size_t n = f.size();
   h5::Handle frames = h5::open_group(m_file.get(), "frames");
-  h5::Handle g = h5::create_group(frames.get(), frame_name(m_frames.size()));
+  h5::Handle g = h5::create_group(frames.get(), frame_name(m_frame_count));
   h5::write_attribute(g.get(), "time", f.time);
   h5::write_attribute(g.get(), "step", f.step);
   h5::write_doubles(g.get(), "position", f.position, {n, 3});
@@ -277,11 +287,12 @@ void RunWriter::write_frame(const Simulation& sim) {
   h5::write_uint8(g.get(), "state", f.state);
   write_vertex_list(g.get(), n);
   if (m_p.fields) write_fields(g.get(), field_snapshot(sim, *m_p.fields));
-  m_frames.push_back({sim.time(), n});
+  m_unindexed.push_back({sim.time(), n});
+  ++m_frame_count;
   m_last_frame_step = sim.step_count();
   m_unflushed_bytes += kFrameBytesFixed + n * kFrameBytesPerGrain;
 
-  if (m_p.on_frame) m_p.on_frame(f, m_frames.size() - 1);
+  if (m_p.on_frame) m_p.on_frame(f, m_frame_count - 1);
 }
 
 void RunWriter::write_fields(hid_t frame, const FieldSnapshot& f) {
@@ -343,27 +354,30 @@ void RunWriter::flush() {
   write_xdmf();
   m_unflushed_bytes = 0;
   ++m_flushes;
-  if (m_frames.size() - m_frames_at_reopen >= m_p.frames_per_open) reopen_file();
+  if (m_frame_count - m_frames_at_reopen >= m_p.frames_per_open) reopen_file();
 }
 
-// Only the frames since the last flush are added to the indexes, unless they
-// were never written or frames were dropped (io/XdmfIndex.hpp).
+// Only the frames since the last flush are added to the indexes, from
+// memory; the whole index is made from run.h5 when it was never written by
+// this writer (a resume: the frames before it are in the file only).
 void RunWriter::write_xdmf() {
-  const bool whole = !m_run_index.written() || m_indexed > m_frames.size();
   std::string particles, fields;
-  const CgGrid grid = m_p.fields ? snapshot_grid(*m_p.fields) : CgGrid{};
-  for (std::size_t k = whole ? 0 : m_indexed; k < m_frames.size(); ++k) {
-    particles += particle_frame_entry(k, m_frames[k].time, m_frames[k].count);
-    if (m_p.fields) fields += field_frame_entry(k, m_frames[k].time, grid.nx, grid.nz);
-  }
-  if (whole) {
-    m_run_index.rewrite(particles);
-    if (m_p.fields) m_fields_index.rewrite(fields);
+  if (!m_run_index.written()) {
+    if (!m_file) return; // closed: the index stays as the last flush left it
+    IndexEntries e = index_entries(m_file.get());
+    m_run_index.rewrite(e.particles);
+    if (m_p.fields) m_fields_index.rewrite(e.fields);
   } else {
+    const CgGrid grid = m_p.fields ? snapshot_grid(*m_p.fields) : CgGrid{};
+    for (std::size_t k = 0; k < m_unindexed.size(); ++k) {
+      const std::size_t index = m_frame_count - m_unindexed.size() + k;
+      particles += particle_frame_entry(index, m_unindexed[k].time, m_unindexed[k].count);
+      if (m_p.fields) fields += field_frame_entry(index, m_unindexed[k].time, grid.nx, grid.nz);
+    }
     m_run_index.append(particles);
     if (m_p.fields) m_fields_index.append(fields);
   }
-  m_indexed = m_frames.size();
+  m_unindexed.clear();
 }
 
 } // namespace hf

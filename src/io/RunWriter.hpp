@@ -29,7 +29,7 @@ namespace hf {
 // (int64), state (uint8) and the vertex list (int32).
 inline constexpr std::size_t kFrameBytesPerGrain = 11 * 8 + 8 + 1 + 4;
 // ... and its group, nine datasets' headers and attributes: a frame of one
-// grain took 3.7 kB of run.h5 (10,000 frames, 37 MB; session 18).
+// grain takes 3.0 kB of run.h5 (10,000 frames, 30 MB).
 inline constexpr std::size_t kFrameBytesFixed = 4096;
 
 struct RunWriterParams {
@@ -39,15 +39,12 @@ struct RunWriterParams {
   // ... and frames flushed once this many bytes of them are unflushed: a
   // flush is a fixed cost (about 1 ms); HDF5 holds what is unflushed in
   // memory (1e5 one-grain frames: 197 MB resident with 64 MiB, 162 MB with
-  // 16 MiB; 95 MB without frames). Memory still grows by about 120 B a frame
-  // (3e5 frames: 174 MB), some 3 % of a one-grain frame's bytes on disk: the
-  // frame list (16 B, also in each checkpoint) and /frames' link names, which
-  // HDF5 holds whole.
+  // 16 MiB; 95 MB without frames; docs/data-format.md).
   std::size_t flush_every_bytes = std::size_t(16) << 20;
   // run.h5 is closed and opened again at the first flush after this many
   // frames: HDF5 keeps, while a file is open, structures that grow with the
-  // objects written (1e5 one-grain frames: 162 MB resident without, 150 MB
-  // with; 3e5: 205 and 174 MB). A reopen costs about a millisecond.
+  // objects written. With it, 1e5 and 3e5 one-grain frames both hold 149 MB
+  // (docs/data-format.md).
   std::size_t frames_per_open = 2000;
   std::string scene_text;    // the scene file as read
   std::string resolved_json; // `heapflow info --json` of the scene
@@ -77,7 +74,7 @@ public:
   // Writes the series' new rows and flushes: what a checkpoint at `step`
   // refers to is then in the file.
   void sync(std::int64_t step);
-  std::size_t frames_written() const { return m_frames.size(); }
+  std::size_t frames_written() const { return m_frame_count; }
   std::size_t flushes() const { return m_flushes; } // since this writer opened the file
   std::size_t reopens() const { return m_reopens; } // closes and opens since then
 
@@ -101,9 +98,9 @@ private:
   RunWriterParams m_p;
   const SeriesStore& m_series;
   h5::Handle m_file;
-  std::vector<FrameInfo> m_frames;
+  std::size_t m_frame_count = 0;        // frames in run.h5, flushed or not
+  std::vector<FrameInfo> m_unindexed;   // the last of them, not in the indexes yet
   XmlIndex m_run_index, m_fields_index; // run.xdmf, fields.xdmf
-  std::size_t m_indexed = 0;            // frames the indexes hold
   std::int64_t m_last_frame_step = -1;
   std::int64_t m_last_sync_step = -1; // -1: at the first observation
   std::size_t m_unflushed_bytes = 0;  // of frames written since the last flush

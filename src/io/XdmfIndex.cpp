@@ -129,13 +129,7 @@ void XmlIndex::append(const std::string& entries) {
 }
 
 namespace {
-std::vector<hsize_t> dims(hid_t group, const char* set) {
-  h5::Handle d(H5Dopen2(group, set, H5P_DEFAULT), H5Dclose, set);
-  h5::Handle space(H5Dget_space(d.get()), H5Sclose, "read a dataspace");
-  std::vector<hsize_t> out(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space.get())));
-  H5Sget_simple_extent_dims(space.get(), out.data(), nullptr);
-  return out;
-}
+using h5::dims;
 double frame_time(hid_t group) {
   h5::Handle a(H5Aopen(group, "time", H5P_DEFAULT), H5Aclose, "open a frame's time");
   double t = 0;
@@ -144,27 +138,35 @@ double frame_time(hid_t group) {
 }
 } // namespace
 
+IndexEntries index_entries(std::int64_t file, std::size_t from) {
+  IndexEntries out;
+  std::size_t k = 0;
+  for (;; ++k) {
+    const std::string name = fmt::format("/frames/{:06d}", k);
+    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) break;
+    if (k < from) continue;
+    h5::Handle g = h5::open_group(file, name);
+    const double t = frame_time(g.get());
+    out.particles += particle_frame_entry(k, t, dims(g.get(), "position")[0]);
+    if (H5Lexists(g.get(), "fields", H5P_DEFAULT) <= 0) continue;
+    h5::Handle f = h5::open_group(g.get(), "fields");
+    out.fields += field_frame_entry(k, t, dims(f.get(), "x")[0], dims(f.get(), "z")[0]);
+  }
+  out.frames = k;
+  return out;
+}
+
 std::size_t rebuild_indexes(const std::string& dir) {
   h5::quiet_errors();
   const std::string path = dir + "/run.h5";
   h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
                   ("open " + path).c_str());
-  std::string particles, fields;
-  std::size_t k = 0;
-  for (;; ++k) {
-    const std::string name = fmt::format("/frames/{:06d}", k);
-    if (H5Lexists(file.get(), name.c_str(), H5P_DEFAULT) <= 0) break;
-    h5::Handle g = h5::open_group(file.get(), name);
-    const double t = frame_time(g.get());
-    particles += particle_frame_entry(k, t, dims(g.get(), "position")[0]);
-    if (H5Lexists(g.get(), "fields", H5P_DEFAULT) <= 0) continue;
-    h5::Handle f = h5::open_group(g.get(), "fields");
-    fields += field_frame_entry(k, t, dims(f.get(), "x")[0], dims(f.get(), "z")[0]);
-  }
-  XmlIndex(dir + "/run.xdmf", index_head("frames"), "the XDMF index").rewrite(particles);
-  if (!fields.empty())
-    XmlIndex(dir + "/fields.xdmf", index_head("fields"), "the fields' XDMF index").rewrite(fields);
-  return k;
+  const IndexEntries e = index_entries(file.get());
+  XmlIndex(dir + "/run.xdmf", index_head("frames"), "the XDMF index").rewrite(e.particles);
+  if (!e.fields.empty())
+    XmlIndex(dir + "/fields.xdmf", index_head("fields"), "the fields' XDMF index")
+        .rewrite(e.fields);
+  return e.frames;
 }
 
 } // namespace hf

@@ -38,6 +38,14 @@ private:
   bool m_written = false;
 };
 
+// The index entries of an open run.h5's frames from `from` on, read from
+// the file (each frame's time, grain count and field grid).
+struct IndexEntries {
+  std::string particles, fields;
+  std::size_t frames = 0; // the file's frames, all of them
+};
+IndexEntries index_entries(std::int64_t file, std::size_t from = 0);
+
 // Makes DIR/run.xdmf (and, when the frames hold fields, DIR/fields.xdmf)
 // again from DIR/run.h5. Returns the number of frames indexed.
 std::size_t rebuild_indexes(const std::string& dir);

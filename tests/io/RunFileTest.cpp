@@ -1,5 +1,6 @@
 // DIR/run.h5 and DIR/run.xdmf: the layout of docs/data-format.md, the XDMF
 // index matching the frames, and a file that survives SIGKILL.
+#include "core/BinaryIO.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/RunReader.hpp"
 #include "io/RunWriter.hpp"
@@ -338,6 +339,18 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
   }
 }
 
+// A scene and a writer's parameters for a fresh run folder.
+struct WriterSetup {
+  WriterSetup(const std::string& dir, const std::string& scene)
+      : built((std::filesystem::remove_all(dir), test::build_scene(scene))), sim(*built.sim) {
+    p.dir = dir;
+  }
+  BuiltScene built;
+  Simulation& sim;
+  SeriesStore series;
+  RunWriterParams p;
+};
+
 // The worst moment for a kill, made deterministic: on_frame runs after a
 // frame's data are written and before the flush that indexes it, so a copy
 // of run.h5 taken then is what SIGKILL at that moment leaves. Every frame
@@ -348,12 +361,10 @@ TEST(RunFile, SigkillDuringARunLeavesAFileThatOpensWithEveryFlushedFrame) {
 // the file on disk still points at it (seen in CI as "bad heap free list").
 TEST(RunFile, EveryFlushedFrameReadsAtTheMomentBeforeEachFlush) {
   const std::string dir = "/tmp/hf_before_flush", copy = dir + "/copy.h5";
-  std::filesystem::remove_all(dir);
-  BuiltScene built = test::build_scene("ssh_quick");
-  Simulation& sim = *built.sim;
-  SeriesStore series;
-  RunWriterParams p;
-  p.dir = dir;
+  WriterSetup run(dir, "ssh_quick");
+  Simulation& sim = run.sim;
+  SeriesStore& series = run.series;
+  RunWriterParams& p = run.p;
   p.frame_every_steps = 20;
   p.flush_every_steps = 20;
   std::size_t checked = 0, unreadable = 0;
@@ -436,12 +447,10 @@ TEST(RunFile, FramesAreFlushedByTimeAndBySizeNotOneFlushAFrame) {
 // for row, and its series go on growing after each reopen.
 TEST(RunFile, ReopeningTheFileBetweenFlushesKeepsEveryFrameAndRow) {
   auto write = [](const std::string& dir, std::size_t frames_per_open) {
-    std::filesystem::remove_all(dir);
-    BuiltScene built = test::build_scene("settle_box");
-    Simulation& sim = *built.sim;
-    SeriesStore series;
-    RunWriterParams p;
-    p.dir = dir;
+    WriterSetup run(dir, "settle_box");
+    Simulation& sim = run.sim;
+    SeriesStore& series = run.series;
+    RunWriterParams& p = run.p;
     p.frame_every_steps = 1;
     p.flush_every_steps = 1'000'000;
     p.flush_every_bytes = 3 * (4096 + sim.particles().size() * (11 * 8 + 8 + 1 + 4));
@@ -488,6 +497,43 @@ TEST(RunFile, ReopeningTheFileBetweenFlushesKeepsEveryFrameAndRow) {
   ASSERT_EQ(dims[1], 2u);
   for (std::size_t k = 0; k < 20; ++k)
     EXPECT_EQ(rows[2 * k + 1], -double(k)) << k;
+}
+
+// A checkpoint from before the frame count alone (it listed every frame's
+// time and grain count) still resumes: the frames after its count go, and
+// the index is made again from run.h5 with the frames kept.
+TEST(RunFile, ACheckpointWithTheOlderFrameListStillResumes) {
+  const std::string dir = "/tmp/hf_older_frame_list";
+  WriterSetup run(dir, "settle_box");
+  Simulation& sim = run.sim;
+  SeriesStore& series = run.series;
+  RunWriterParams& p = run.p;
+  p.frame_every_steps = 1;
+  {
+    RunWriter writer(p, series);
+    for (int step = 0; step < 3; ++step) {
+      writer.observe(sim);
+      sim.step(1);
+    }
+  }
+  std::stringstream older; // last frame step 1, then 2 frames: (time, count) each
+  write_pod(older, std::int64_t(1));
+  write_pod(older, std::uint64_t(2));
+  for (int k = 0; k < 2; ++k) {
+    write_pod(older, double(k));
+    write_pod(older, std::uint64_t(sim.particles().size()));
+  }
+  {
+    RunWriter resumed(p, series, true);
+    resumed.read_state(older);
+    EXPECT_EQ(resumed.frames_written(), 2u);
+  }
+  const RunReader r(dir);
+  EXPECT_EQ(r.frame_count(), 2u);
+  std::ifstream index(dir + "/run.xdmf");
+  const std::string text((std::istreambuf_iterator<char>(index)), {});
+  EXPECT_NE(text.find("frame_000001"), std::string::npos);
+  EXPECT_EQ(text.find("frame_000002"), std::string::npos);
 }
 
 // A full disk, as a file-size limit: prlimit --fsize, with SIGXFSZ ignored so
