@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -136,18 +137,20 @@ nlohmann::json tan_phi_claim(const nlohmann::json& runs, const PaperNumbers& p) 
   return claim(what, paper, m, "does not hold (" + by + ")", crit);
 }
 
-nlohmann::json gamma_claim(const nlohmann::json& runs) {
+// gamma against a flow height per run: `h_of(row)` gives it, or nullopt.
+nlohmann::json
+gamma_line_claim(const nlohmann::json& runs, const std::string& what,
+                 const std::function<std::optional<double>(const nlohmann::json&)>& h_of) {
   std::vector<double> x, y;
   std::set<std::string> names;
   for (const auto& r : runs) {
-    const auto g = num(r, "gamma_per_s"), h = num(r, "flow_height_m");
+    const auto g = num(r, "gamma_per_s"), h = h_of(r);
     if (g && h) {
       x.push_back(*h);
       y.push_back(*g);
       if (r.contains("point")) names.insert(r["point"].get<std::string>());
     }
   }
-  const std::string what = "gamma = 1/tau is proportional to h, no saturation (Fig. 4b)";
   const std::string paper = "gamma linear in h through the origin";
   const std::string crit = "slope's 95 % interval above 0, intercept's containing 0, R^2 >= 0.9";
   std::string why;
@@ -158,7 +161,11 @@ nlohmann::json gamma_claim(const nlohmann::json& runs) {
                                     "m] (95 %), R^2 = {:.3f}, {} runs",
                                     f.intercept, l->intercept_ci, f.slope, l->slope_ci, f.r2, f.n);
   const bool slope_pos = f.slope - l->slope_ci > 0;
-  const bool through_0 = std::abs(f.intercept) <= l->intercept_ci;
+  // An exact line has no interval: an intercept of the fit's round-off is 0.
+  double y_max = 0;
+  for (double v : y)
+    y_max = std::max(y_max, std::abs(v));
+  const bool through_0 = std::abs(f.intercept) <= l->intercept_ci + 1e-12 * y_max;
   if (slope_pos && through_0 && f.r2 >= 0.9) return claim(what, paper, m, "holds", crit);
   std::string by;
   if (!slope_pos) by += "slope not above 0";
@@ -168,6 +175,27 @@ nlohmann::json gamma_claim(const nlohmann::json& runs) {
                       l->intercept_ci > 0 ? std::abs(f.intercept) / l->intercept_ci : INFINITY);
   if (f.r2 < 0.9) by += fmt::format("{}R^2 {:.3f}", by.empty() ? "" : "; ", f.r2);
   return claim(what, paper, m, "does not hold (" + by + ")", crit);
+}
+
+nlohmann::json gamma_claim(const nlohmann::json& runs) {
+  return gamma_line_claim(runs, "gamma = 1/tau is proportional to h, no saturation (Fig. 4b)",
+                          [](const nlohmann::json& r) { return num(r, "flow_height_m"); });
+}
+
+// The paper does not measure h: it computes it from phi_inf by its Eq. (1),
+// h = W (tan(phi_inf) - mu_i) / mu_w, with the experiments' mu_i and mu_w
+// (its section 4), and plots gamma against that h (Fig. 4b). The same claim
+// on the same h, so that the paper's own procedure is judged as well.
+nlohmann::json gamma_paper_h_claim(const nlohmann::json& runs, const PaperNumbers& p) {
+  return gamma_line_claim(
+      runs,
+      "gamma proportional to h, with h from tan(phi_inf) by the paper's Eq. (1) (Fig. 4b as "
+      "plotted)",
+      [&](const nlohmann::json& r) -> std::optional<double> {
+        const auto t = num(r, "tan_phi_inf"), w = num(r, "width_m");
+        if (!t || !w || !(*w > 0)) return std::nullopt;
+        return *w * (*t - p.mu_i) / p.mu_w;
+      });
 }
 
 nlohmann::json speeds_claim(const nlohmann::json& runs, const PaperNumbers& p) {
@@ -234,6 +262,7 @@ nlohmann::json judge_claims(const nlohmann::json& runs, double diameter,
   claims.push_back(tan_phi_claim(runs, paper));
   claims.push_back(gamma_claim(runs));
   claims.push_back(speeds_claim(runs, paper));
+  claims.push_back(gamma_paper_h_claim(runs, paper)); // last: earlier indices stay
   return claims;
 }
 

@@ -161,7 +161,7 @@ TEST(ReproducePlan, SeedsOfOnePointGiveNoLine) {
     rows.push_back(r);
   }
   const auto claims = judge_claims(rows, 0.008);
-  for (std::size_t k : {2u, 3u})
+  for (std::size_t k : {2u, 3u, 5u})
     EXPECT_EQ(claims[k]["verdict"], "cannot tell (3 runs of 1 point, 3 points needed for a line)")
         << claims[k].dump(2);
 }

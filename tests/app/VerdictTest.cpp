@@ -40,7 +40,7 @@ nlohmann::json holding_runs() {
 
 TEST(Verdicts, EveryClaimHoldsOnThePapersLaw) {
   const auto c = judge_claims(holding_runs(), d);
-  ASSERT_EQ(c.size(), 5u);
+  ASSERT_EQ(c.size(), 6u);
   for (std::size_t k = 0; k < c.size(); ++k)
     EXPECT_EQ(verdict(c, k), "holds") << c[k].dump();
 }
@@ -63,6 +63,24 @@ TEST(Verdicts, EachClaimFailsWithHowMuch) {
   EXPECT_EQ(verdict(c, 4), "does not hold (v_surface <= v_up in 4 of 4 runs)");
 }
 
+// Claim 5 reads h as the paper computes it from tan(phi_inf), not the
+// measured h: gamma proportional to the paper's h, while the measured h is
+// 40 % higher plus 5 mm, holds there and fails on the measured h. The lines
+// are exact: a fitted intercept of round-off size counts as 0.
+TEST(Verdicts, ThePapersHFromPhiIsJudgedApartFromTheMeasuredH) {
+  const PaperNumbers p;
+  auto runs = holding_runs();
+  for (auto& r : runs) {
+    const double h_paper =
+        r["width_m"].get<double>() * (r["tan_phi_inf"].get<double>() - p.mu_i) / p.mu_w;
+    r["gamma_per_s"] = 6.0 * h_paper;
+    r["flow_height_m"] = 1.4 * h_paper + 0.005;
+  }
+  const auto c = judge_claims(runs, d);
+  EXPECT_TRUE(starts(verdict(c, 3), "does not hold (intercept")) << verdict(c, 3);
+  EXPECT_EQ(verdict(c, 5), "holds") << c[5].dump();
+}
+
 TEST(Verdicts, AnEmptyTableTellsNothing) {
   const auto c = judge_claims(nlohmann::json::array(), d);
   for (std::size_t k = 0; k < c.size(); ++k)
@@ -77,6 +95,7 @@ TEST(Verdicts, ADegenerateTableCannotTellTheLines) {
   for (auto& r : runs) {
     r["flow_height_m"] = 0.05;
     r["width_m"] = 0.04;
+    r["tan_phi_inf"] = 1.0;
     r["v_up_m_per_s"] = nullptr;
   }
   const auto c = judge_claims(runs, d);
@@ -85,6 +104,7 @@ TEST(Verdicts, ADegenerateTableCannotTellTheLines) {
   EXPECT_EQ(verdict(c, 2), "cannot tell (every run has the same abscissa: no slope to fit)");
   EXPECT_EQ(verdict(c, 3), "cannot tell (every run has the same abscissa: no slope to fit)");
   EXPECT_EQ(verdict(c, 4), "cannot tell (no run in which both families are detected)");
+  EXPECT_EQ(verdict(c, 5), "cannot tell (every run has the same abscissa: no slope to fit)");
   // Two runs are too few for a line with an interval.
   runs.erase(runs.begin());
   EXPECT_EQ(verdict(judge_claims(runs, d), 2),
