@@ -133,8 +133,17 @@ ReproPlan full_plan() {
   length.paper_channel = false;
   length.seeds = 2;
   length.cost_s = per_grain_s * 9.3e3 * 20;
+  // The friction law: the paper's regularised Coulomb force has no spring;
+  // a Cundall-Strack spring (linear_history, k_t = 2/7 k_n) at the cheapest
+  // point says how much the results lean on that choice.
+  ReproPoint friction = p.points[3];
+  friction.name = "w10_q120_history";
+  friction.sets.push_back("contact.tangential=linear_history");
+  friction.role = "friction";
+  friction.against = "w10_q120";
+  friction.cost_s *= 1.1;
   p.points.insert(p.points.begin() + 4, stiff); // right after the point it checks
-  p.points.insert(p.points.end(), {theta, length});
+  p.points.insert(p.points.end(), {theta, length, friction});
   return p;
 }
 
@@ -379,6 +388,11 @@ nlohmann::json judge_study(const nlohmann::json& study, double diameter) {
       c = compare_points("the paper's k_n = 4e4 N/m gives the softened run's tau, phi_inf and h", p,
                          *against, {"tau_s", "phi_inf_deg", "flow_height_m"});
       c["paper"] = "k_n = 4e4 N/m; the study runs k_n softened (cost lever)";
+    } else if (role == "friction") {
+      c = compare_points("a tangential spring (linear_history) gives the paper's law's tau, "
+                         "phi_inf and h",
+                         p, *against, {"tau_s", "phi_inf_deg", "flow_height_m"});
+      c["paper"] = "F_t = min(mu F_n, gamma_t V_s), no spring; the paper does not vary it";
     } else {
       c = compare_points("phi_inf and h do not depend on " +
                              std::string(role == "theta" ? "theta" : "L"),

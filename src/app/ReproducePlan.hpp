@@ -6,8 +6,9 @@
 // A point is a scene with overrides at one (W, Q_in), run at `seeds` seeds.
 // Its role says what it is for: "sweep" (Figs. 2b, 4a, 4b, 5 and the
 // verdicts), or a check against the sweep point `against`: "stiffness" (the
-// paper's k_n instead of the softened one), "theta" and "length" (the
-// paper's claim that phi_inf and h do not depend on them).
+// paper's k_n instead of the softened one), "friction" (a tangential spring
+// instead of the paper's springless law), "theta" and "length" (the paper's
+// claim that phi_inf and h do not depend on them).
 //
 // Results are kept in a results folder meant to be committed: per run its
 // analysis.json (and, for the paper's channels, a thinned A_t series for
@@ -32,7 +33,7 @@ struct ReproPoint {
   double rate_per_mm = 0;        // Q_in [particles/s/mm]
   std::int64_t first_seed = 1;
   int seeds = 3;
-  std::string role = "sweep"; // sweep | stiffness | theta | length
+  std::string role = "sweep"; // sweep | stiffness | friction | theta | length
   std::string against;        // for a check: the sweep point it is compared with
   bool paper_channel = false; // one of the paper's Fig. 2b channels
   // The expected wall time of one run on one thread [s]; plan_jobs starts the

@@ -10,8 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 namespace hf {
 namespace {
@@ -190,6 +192,18 @@ TEST(ReproducePlan, FullPlanHasThePapersChannelsAndEnoughPoints) {
   EXPECT_GE(sweep, 6);
   EXPECT_TRUE(w10_225);
   EXPECT_TRUE(w20_650);
+  // Each check runs against a sweep point and changes one thing there.
+  std::set<std::string> checks;
+  for (const auto& pt : p.points) {
+    if (pt.role == "sweep") continue;
+    checks.insert(pt.role);
+    const auto against = std::find_if(p.points.begin(), p.points.end(),
+                                      [&](const ReproPoint& q) { return q.name == pt.against; });
+    ASSERT_NE(against, p.points.end()) << pt.name;
+    EXPECT_EQ(against->role, "sweep") << pt.name;
+    EXPECT_EQ(pt.sets.size(), against->sets.size() + 1) << pt.name;
+  }
+  EXPECT_EQ(checks, (std::set<std::string>{"stiffness", "friction", "theta", "length"}));
 }
 
 } // namespace
