@@ -536,6 +536,36 @@ TEST(RunFile, ACheckpointWithTheOlderFrameListStillResumes) {
   EXPECT_EQ(text.find("frame_000002"), std::string::npos);
 }
 
+// What keeps memory flat for any number of frames (docs/data-format.md;
+// bench/frames-memory measures it): the writer's checkpoint state is the
+// same size after 3 frames as after 300 (it listed every frame before, 16 B
+// each), and /frames is a 1.8 group (its link names in a fractal heap), not
+// a symbol table whose name heap HDF5 loads whole.
+TEST(RunFile, TheWritersStateAndItsGroupsDoNotGrowWithTheFrames) {
+  WriterSetup run("/tmp/hf_flat_memory", "wall_bounce");
+  run.p.frame_every_steps = 1;
+  std::size_t after3 = 0, after300 = 0;
+  {
+    RunWriter writer(run.p, run.series);
+    for (int frame = 1; frame <= 300; ++frame) {
+      writer.observe(run.sim);
+      run.sim.step(1);
+      std::ostringstream state;
+      writer.write_state(state);
+      if (frame == 3) after3 = state.str().size();
+      if (frame == 300) after300 = state.str().size();
+    }
+  }
+  EXPECT_EQ(after300, after3);
+  const hid_t f = H5Fopen("/tmp/hf_flat_memory/run.h5", H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  H5G_info_t info{};
+  ASSERT_GE(H5Gget_info_by_name(f, "frames", &info, H5P_DEFAULT), 0);
+  EXPECT_EQ(info.nlinks, 300u);
+  EXPECT_NE(info.storage_type, H5G_STORAGE_TYPE_SYMBOL_TABLE);
+  H5Fclose(f);
+}
+
 // A full disk, as a file-size limit: prlimit --fsize, with SIGXFSZ ignored so
 // that a write past the limit fails with EFBIG, as one on a full disk fails
 // with ENOSPC. Two limits: one the first checkpoints fit under and a later
