@@ -95,8 +95,14 @@ if(HEAPFLOW_HAVE_UI)
   if(HEAPFLOW_SANITIZE)
     list(APPEND ui_env ASAN_OPTIONS=detect_leaks=0)
   endif()
+  # Each test gives xvfb-run its own X authority file (-f). Without one,
+  # xvfb-run makes a temporary folder and, at exit, removes it before it
+  # stops the X server, which may still write there: "problem while cleaning
+  # up temporary directory", exit 5 instead of the program's (seen once in
+  # 2 under ASan, session 22).
+  set(xauth ${CMAKE_CURRENT_BINARY_DIR}/xauthority)
   add_test(NAME UI.SmokeUnderXvfb
-           COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24"
+           COMMAND ${XVFB_RUN} -a -f ${xauth}_smoke -s "-screen 0 1024x768x24"
                    $<TARGET_FILE:heapflow-ui> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml
                    --size 800 --threads 1 --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/smoke.script
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -105,7 +111,7 @@ if(HEAPFLOW_HAVE_UI)
   # (tests/expect_exit.sh): 2 without a display and for a refused value, 1
   # for a screenshot unlike its baseline.
   set(expect_exit ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
-  set(ui_xvfb ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:heapflow-ui>
+  set(ui_window -s "-screen 0 1024x768x24" $<TARGET_FILE:heapflow-ui>
       ${CMAKE_CURRENT_SOURCE_DIR}/scenes/good_channel.toml --size 800 --threads 1)
   add_test(NAME UI.SaysSoWithoutADisplay
            COMMAND ${expect_exit} 2 "no display.*heapflow run, heapflow render"
@@ -113,10 +119,12 @@ if(HEAPFLOW_HAVE_UI)
   set_tests_properties(UI.SaysSoWithoutADisplay PROPERTIES ENVIRONMENT "DISPLAY=;WAYLAND_DISPLAY=")
   add_test(NAME UI.ARefusedScriptValueIsExit2
            COMMAND ${expect_exit} 2 "refused.script:5: .*allowed 0 to 80"
-                   ${ui_xvfb} --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/refused.script)
+                   ${XVFB_RUN} -a -f ${xauth}_refused ${ui_window}
+                   --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/refused.script)
   add_test(NAME UI.AScreenshotUnlikeItsBaselineIsExit1
            COMMAND ${expect_exit} 1 "error [0-9.]+ \\(tolerance 0.500\\)"
-                   ${ui_xvfb} --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/mismatch.script
+                   ${XVFB_RUN} -a -f ${xauth}_mismatch ${ui_window}
+                   --script ${CMAKE_CURRENT_SOURCE_DIR}/ui/mismatch.script
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(UI.ARefusedScriptValueIsExit2 UI.AScreenshotUnlikeItsBaselineIsExit1
                        PROPERTIES TIMEOUT 120 ENVIRONMENT "${ui_env}")
