@@ -155,29 +155,28 @@ void RunWriter::reconcile() {
     h5::check(H5Ldelete(frames.get(), name.c_str(), H5P_DEFAULT), "drop a later frame");
   }
   // Series: keep the rows the checkpoint's store holds; write_series() appends the rest.
-  std::map<std::string, hsize_t> series_rows, grid_rows;
-  for (const auto& [name, ser] : m_series.series())
-    series_rows[name] = ser.t.size();
-  for (const auto& [name, grid] : m_series.grids())
-    grid_rows[name] = grid.t.size();
-  open_series_sets(series_rows, grid_rows);
+  open_series_sets();
   if (m_p.fields) write_field_grid(m_file.get(), *m_p.fields);
   // Rows the file lacks (written to the store after the last flush) follow now.
   write_series();
   flush();
 }
 
-// Opens the series' datasets that the file holds, keeping the given rows.
-void RunWriter::open_series_sets(const std::map<std::string, hsize_t>& series_rows,
-                                 const std::map<std::string, hsize_t>& grid_rows) {
+// Opens the series' datasets that the file holds, keeping as many rows as
+// the store holds: after a checkpoint's store is read (reconcile), and after
+// a flush (reopen_file), which always follows write_series(), so that the
+// file then has exactly the store's rows.
+void RunWriter::open_series_sets() {
   h5::Handle series = h5::open_group(m_file.get(), "series");
-  for (const auto& [name, keep] : series_rows) {
+  for (const auto& [name, ser] : m_series.series()) {
     if (H5Lexists(series.get(), name.c_str(), H5P_DEFAULT) <= 0) continue;
     h5::Handle g = h5::open_group(series.get(), name);
+    const hsize_t keep = ser.t.size();
     m_series_sets.emplace(name, SeriesSets{h5::AppendableDoubles::open(g.get(), "t", keep),
                                            h5::AppendableDoubles::open(g.get(), "value", keep)});
   }
-  for (const auto& [name, keep] : grid_rows) {
+  for (const auto& [name, grid] : m_series.grids()) {
+    const hsize_t keep = grid.t.size();
     const GridPlace at = grid_place(name);
     h5::Handle parent = h5::open_group(m_file.get(), at.parent);
     if (H5Lexists(parent.get(), at.group.c_str(), H5P_DEFAULT) <= 0) continue;
@@ -192,11 +191,6 @@ void RunWriter::open_series_sets(const std::map<std::string, hsize_t>& series_ro
 // it (free-space sections, skip lists of its cache; heaptrack, one-grain
 // frames: 27 MB at 3e4 frames, 48 MB at 2e5): a close drops them.
 void RunWriter::reopen_file() {
-  std::map<std::string, hsize_t> series_rows, grid_rows;
-  for (const auto& [name, sets] : m_series_sets)
-    series_rows[name] = sets.t.rows();
-  for (const auto& [name, sets] : m_grid_sets)
-    grid_rows[name] = sets.t.rows();
   m_series_sets.clear();
   m_grid_sets.clear();
   const std::string path = m_p.dir + "/run.h5";
@@ -205,7 +199,7 @@ void RunWriter::reopen_file() {
   h5::Handle fapl = file_access();
   m_file = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose,
                       ("open " + path + " again").c_str());
-  open_series_sets(series_rows, grid_rows);
+  open_series_sets();
   m_frames_at_reopen = m_frame_count;
   ++m_reopens;
 }

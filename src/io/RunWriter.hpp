@@ -86,8 +86,7 @@ private:
   void flush();
   // After a resume: drop frames and series rows written after the checkpoint.
   void reconcile();
-  void open_series_sets(const std::map<std::string, hsize_t>& series_rows,
-                        const std::map<std::string, hsize_t>& grid_rows);
+  void open_series_sets();
   void reopen_file();
   std::size_t m_frames_at_reopen = 0, m_reopens = 0;
 
