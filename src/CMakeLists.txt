@@ -19,7 +19,7 @@ heapflow_module(contact
           contact/RegistryCoulombViscous.cpp contact/RegistryCundallStrack.cpp
   DEPS hf_neighbor)
 heapflow_module(boundary
-  SOURCES boundary/Walls.cpp boundary/Hopper.cpp boundary/Outlet.cpp boundary/RoughBase.cpp
+  SOURCES boundary/Walls.cpp boundary/Hopper.cpp boundary/HopperSurface.cpp boundary/Outlet.cpp boundary/RoughBase.cpp
   DEPS hf_contact)
 heapflow_module(integrate
   SOURCES integrate/VelocityVerlet.cpp integrate/TimeStep.cpp

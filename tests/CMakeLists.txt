@@ -23,7 +23,7 @@ heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp un
               unit/HeapObserverTest.cpp unit/EffectSelectionTest.cpp unit/CoarseGrainTest.cpp
               unit/FieldObserverTest.cpp unit/CoreShareTest.cpp
               unit/TimeStepTest.cpp unit/RowTestTest.cpp unit/PairGatherTest.cpp
-              unit/VelocityVerletTest.cpp unit/StepsTest.cpp)
+              unit/VelocityVerletTest.cpp unit/StepsTest.cpp unit/PileSurfaceTest.cpp)
 heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp
               physics/ConservationTest.cpp physics/HistoryTest.cpp physics/SettleBoxTest.cpp
               physics/RollingResistanceTest.cpp physics/HopperTest.cpp

@@ -303,7 +303,7 @@ nlohmann::json scene_geometry(const SceneSpec& spec, const Simulation& sim) {
   }
   if (spec.hopper) {
     grow(spec.hopper->region_min, 0);
-    grow(spec.hopper->region_max, 0);
+    grow(spec.hopper->region_max + Vec3(0, 0, spec.hopper->max_rise), 0);
   }
   for (const auto& f : spec.fills) {
     grow(f.region_min, 0);

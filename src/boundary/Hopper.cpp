@@ -1,5 +1,7 @@
 #include "boundary/Hopper.hpp"
 
+#include "boundary/HopperSurface.hpp"
+
 #include "core/BinaryIO.hpp"
 #include "core/Log.hpp"
 
@@ -54,7 +56,26 @@ struct LocalGrid {
 };
 } // namespace
 
+// The box's rise above region_min.z that puts its bottom surface_gap above
+// the pile in its footprint, within [0, max_rise] [m].
+double Hopper::follow_surface(const ParticleStore& s) const {
+  const double d = 2.0 * m_p.radius; // mean diameter [m]
+  SurfaceProbe p;
+  p.x_min = m_p.region_min.x();
+  p.x_max = m_p.region_max.x();
+  p.width = m_p.region_max.y() - m_p.region_min.y();
+  p.column = 2.0 * d; // enough grains per bin for a solid fraction (W d^2 / ...)
+  p.layer = d;
+  p.z_top = m_p.region_min.z() + m_rise; // below the box as it stands
+  p.falling_vz = 0.5 * m_p.velocity.z(); // the loader requires velocity.z < 0
+  const double bottom = pile_surface(s, p) + m_p.surface_gap;
+  return std::clamp(bottom - m_p.region_min.z(), 0.0, m_p.max_rise);
+}
+
 void Hopper::apply(const ParticleStore& s, double time, double elapsed, BoundaryChange& c) {
+  if (m_p.surface_gap >= 0) m_rise = follow_surface(s);
+  const Vec3 box_min = m_p.region_min + Vec3(0, 0, m_rise);
+  const Vec3 box_max = m_p.region_max + Vec3(0, 0, m_rise);
   const double due = m_p.rate * elapsed; // grains due since the last call
   m_owed += due;
   const auto want = static_cast<std::int64_t>(std::floor(m_owed));
@@ -65,8 +86,8 @@ void Hopper::apply(const ParticleStore& s, double time, double elapsed, Boundary
     r_old_max = std::max(r_old_max, r);
   const double reach = r_new_max + r_old_max; // largest contact distance [m]
   const Vec3 margin(reach, reach, reach);
-  LocalGrid grid(m_p.region_min - margin, m_p.region_max + margin, reach);
-  const Vec3 lo = m_p.region_min - margin, hi = m_p.region_max + margin;
+  LocalGrid grid(box_min - margin, box_max + margin, reach);
+  const Vec3 lo = box_min - margin, hi = box_max + margin;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Vec3 p(s.x[i], s.y[i], s.z[i]);
     if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())
@@ -77,9 +98,9 @@ void Hopper::apply(const ParticleStore& s, double time, double elapsed, Boundary
     const double r = m_p.radius * (1.0 + m_p.polydispersity * m_rng.uniform(-1.0, 1.0));
     bool done = false;
     for (int a = 0; a < m_p.attempts && !done; ++a) {
-      const Vec3 p(m_rng.uniform(m_p.region_min.x() + r, m_p.region_max.x() - r),
-                   m_rng.uniform(m_p.region_min.y() + r, m_p.region_max.y() - r),
-                   m_rng.uniform(m_p.region_min.z() + r, m_p.region_max.z() - r));
+      const Vec3 p(m_rng.uniform(box_min.x() + r, box_max.x() - r),
+                   m_rng.uniform(box_min.y() + r, box_max.y() - r),
+                   m_rng.uniform(box_min.z() + r, box_max.z() - r));
       if (!grid.free_at(p, r)) continue;
       grid.add(p, r);
       ParticleInit g;
@@ -111,6 +132,7 @@ void Hopper::counters(Counters& out) const {
   out.emplace_back("m_in_kg", m_mass_in);
   // Whole grains owed beyond the one in progress: 0 when the hopper kept up.
   out.emplace_back("insertion_shortfall", std::floor(m_owed));
+  if (m_p.surface_gap >= 0) out.emplace_back("hopper_rise_m", m_rise);
 }
 
 void Hopper::write_state(std::ostream& out) const {
@@ -121,6 +143,7 @@ void Hopper::write_state(std::ostream& out) const {
   write_pod(out, m_inserted);
   write_pod(out, m_mass_in);
   write_pod(out, m_warned);
+  if (m_p.surface_gap >= 0) write_pod(out, m_rise); // only a following box has it
 }
 
 void Hopper::read_state(std::istream& in) {
@@ -133,6 +156,7 @@ void Hopper::read_state(std::istream& in) {
   read_pod(in, m_inserted);
   read_pod(in, m_mass_in);
   read_pod(in, m_warned);
+  if (m_p.surface_gap >= 0) read_pod(in, m_rise);
 }
 
 } // namespace hf

@@ -20,6 +20,11 @@ public:
     std::uint16_t material = 0;
     Vec3 velocity{0, 0, 0}; // of an inserted grain [m/s]
     int attempts = 40;      // random positions tried per grain
+    // When >= 0, the box follows the pile under it: at each call its bottom
+    // is put this far above the pile's surface (pile_surface), never below
+    // region_min.z nor more than max_rise above it [m].
+    double surface_gap = -1;
+    double max_rise = 0; // [m]
     std::uint64_t seed = 1;
   };
   explicit Hopper(const Params& p);
@@ -29,6 +34,8 @@ public:
   void write_state(std::ostream& out) const override;
   void read_state(std::istream& in) override;
   const Params& params() const { return m_p; }
+  // How far the box stands above region_min.z now [m] (0 for a fixed box).
+  double rise() const { return m_rise; }
   // Steering (src/steer): a new rate [particles/s] and insertion box [m],
   // from the next call on. Grains owed under the old rate stay owed.
   void set_rate(double rate) { m_p.rate = rate; }
@@ -41,6 +48,8 @@ private:
   Params m_p;
   Random m_rng;
   double m_owed = 0; // grains due but not yet placed [-]
+  double m_rise = 0; // [m], from the last call's surface
+  double follow_surface(const ParticleStore& s) const;
   std::int64_t m_inserted = 0;
   double m_mass_in = 0; // [kg]
   bool m_warned = false;

@@ -87,7 +87,7 @@ double g_memory_limit = 0; // [bytes], 0: the machine's memory
 
 // The most grains a hopper can have in the scene at once [-]: all it inserts
 // over the run (rate x W x duration), and never more than fill the channel
-// below the hopper's top at the densest packing (0.74) of its smallest grains;
+// below the hopper's top (at its highest) at the densest packing (0.74) of its smallest grains;
 // infinite where neither is known. Returns the key that sets the bound.
 std::pair<double, std::string> hopper_grains_at_most(const SceneSpec& s) {
   const double inf = std::numeric_limits<double>::infinity();
@@ -98,7 +98,7 @@ std::pair<double, std::string> hopper_grains_at_most(const SceneSpec& s) {
   if (h.rate_per_mm && s.duration > 0) inserted = *h.rate_per_mm * 1e3 * width * s.duration;
   if (s.channel) {
     const double r = h.radius * (1 - h.polydispersity); // > 0: polydispersity < 1
-    fits = 0.74 * s.channel->length * s.channel->width * h.region_max.z() /
+    fits = 0.74 * s.channel->length * s.channel->width * (h.region_max.z() + h.max_rise) /
            (4.0 / 3.0 * std::numbers::pi * r * r * r);
   }
   if (inserted <= fits) return {inserted, "hopper.rate_per_mm"};

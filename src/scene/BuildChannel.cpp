@@ -106,6 +106,8 @@ std::vector<std::unique_ptr<BoundaryOperator>> make_boundaries(const SceneSpec& 
     p.material = material_index(s, h.material, h.where, "hopper.material");
     p.density = s.materials[p.material].density;
     p.velocity = h.velocity;
+    p.surface_gap = h.surface_gap.value_or(-1.0);
+    p.max_rise = h.max_rise;
     p.seed = s.seed ^ kHopperStream;
     out.push_back(std::make_unique<Hopper>(p));
   }

@@ -133,6 +133,20 @@ Vec3 read_box(TomlReader& t, std::string_view lo_key, std::string_view hi_key, V
   return lo;
 }
 
+// hopper.surface_gap and max_rise: a box that follows the pile under it.
+void read_following_box(TomlReader& h, HopperSpec& q) {
+  q.surface_gap = h.number("surface_gap", {0, 10, false, false});
+  q.max_rise = h.number("max_rise", {0, 100, true, false});
+  if (!(q.velocity.z() < 0))
+    h.fail("velocity", "a box that follows the surface (surface_gap) releases its grains "
+                       "downwards: give velocity[2] < 0 [m/s]");
+  const double d = 2 * q.radius; // the probe's bins: 2 d along x, d in height
+  const double cells = ((q.region_max.x() - q.region_min.x()) / (2 * d) + 1) *
+                       ((q.region_min.z() + q.max_rise) / d + 1);
+  check_limit(h, "max_rise", cells, kMaxGridCells,
+              "the surface probe's bins (box length / 2 d x (region_min.z + max_rise) / d)");
+}
+
 // [channel], [rough_base], [hopper], [outlet]: each present only when named.
 void read_channel(TomlReader& top, SceneSpec& s) {
   if (auto c = top.table("channel")) {
@@ -187,6 +201,7 @@ void read_channel(TomlReader& top, SceneSpec& s) {
       cells *= (q.region_max[d] - q.region_min[d]) / d_max + 2;
     check_limit(*h, "region_max", cells, kMaxGridCells,
                 "the insertion box's cells (its volume over the largest grain's cube)");
+    if (h->has("surface_gap")) read_following_box(*h, q);
     if (by_count)
       check_limit(*h, "rate_per_mm", *q.rate_per_mm * s.channel->width * 1e3, kMaxGrains,
                   "the grains inserted per second (rate_per_mm x width in mm)");

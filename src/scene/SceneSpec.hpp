@@ -91,6 +91,10 @@ struct HopperSpec {
   std::optional<double> mass_rate_per_m;         // [kg/s/m]
   Vec3 region_min{0, 0, 0}, region_max{0, 0, 0}; // insertion box [m]
   Vec3 velocity{0, 0, 0};                        // [m/s]
+  // The box follows the pile: its bottom surface_gap above the pile's top,
+  // at most max_rise above region_min.z [m]; off when surface_gap is unset.
+  std::optional<double> surface_gap;
+  double max_rise = 0;
   std::string where;
 };
 

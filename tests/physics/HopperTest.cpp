@@ -6,6 +6,7 @@
 
 #include <cstdio>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -181,6 +182,46 @@ TEST(Hopper, SaysSoWhenItCannotKeepUp) {
   EXPECT_NE(r.err.find("hopper: cannot keep up"), std::string::npos) << r.err;
   const auto s = test::run(kChannel, {"hopper.rate_per_mm=2000", "time.duration=0.3"});
   EXPECT_GT(s["observables"]["insertion_shortfall"].get<double>(), 100);
+}
+
+// A box that follows the pile (hopper.surface_gap). The channel is level,
+// so the grains pile up under a box 4 mm above the base: 60 /s/mm x 20 mm x
+// 1.2 s = 1440 grains of 3.4e-8 m^3 make 8.1e-5 m^3 of packing ~0.6 over a
+// 100 x 20 mm floor, a bed of ~4 cm on average, higher under the box. A fixed
+// box is buried and falls behind; the following one stands above the pile.
+TEST(Hopper, ABoxThatFollowsThePileStaysAboveItAndKeepsUp) {
+  const std::vector<std::string> level = {"gravity.tilt_deg=0",
+                                          "hopper.rate_per_mm=60",
+                                          "hopper.region_min=[0.0,0.0,0.004]",
+                                          "hopper.region_max=[0.04,0.02,0.024]",
+                                          "hopper.velocity=[0.0,0.0,-0.5]",
+                                          "time.duration=1.2"};
+  const auto fixed = test::run(kChannel, level);
+  EXPECT_GT(fixed["observables"]["insertion_shortfall"].get<double>(), 100);
+
+  std::vector<std::string> follow = level;
+  follow.push_back("hopper.surface_gap=0.004");
+  follow.push_back("hopper.max_rise=0.2");
+  auto built = test::build_scene(kChannel, follow);
+  Simulation& sim = *built.sim;
+  sim.step(static_cast<std::int64_t>(1.2 / sim.dt()));
+  EXPECT_EQ(counter(sim, "insertion_shortfall"), 0);
+  const double bottom = 0.004 + counter(sim, "hopper_rise_m"); // the box's bottom [m]
+  // The pile's top under the box, read directly: the highest slow grain.
+  double top = 0;
+  const ParticleStore& s = sim.particles();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    if (s.x[i] < 0.04 && speed < 0.1) top = std::max(top, s.z[i] + s.radius[i]);
+  }
+  std::printf("level channel: fixed box %g grains owed; following box %g owed, bottom %.4f m "
+              "over a pile top of %.4f m\n",
+              fixed["observables"]["insertion_shortfall"].get<double>(),
+              counter(sim, "insertion_shortfall"), bottom, top);
+  EXPECT_GT(top, 0.03) << "the pile must have grown past the fixed box's top";
+  // Bottom = surface + gap, the surface a bin (d = 4 mm) or so under the top.
+  EXPECT_GT(bottom, top - 0.004);
+  EXPECT_LT(bottom, top + 0.004 + 0.004);
 }
 
 TEST(RoughBase, CoversTheAskedFractionWithoutOverlapInProjection) {
