@@ -61,18 +61,20 @@ std::optional<Line> line_with_intervals(const std::vector<double>& x, const std:
   return l;
 }
 
-nlohmann::json growth_claim(const nlohmann::json& runs) {
+// The growth law judged on one A_t series: `r2_key` and `semilog_key` name
+// its fit's R^2 and its semi-log line's in the rows.
+nlohmann::json growth_claim(const nlohmann::json& runs, const char* r2_key, const char* semilog_key,
+                            const std::string& what) {
   double r2 = 1, semilog = 1;
   std::size_t n = 0;
   for (const auto& r : runs) {
-    const auto a = num(r, "growth_r2"), b = num(r, "semilog_r2");
+    const auto a = num(r, r2_key), b = num(r, semilog_key);
     if (!a || !b) continue;
     r2 = std::min(r2, *a);
     semilog = std::min(semilog, *b);
     ++n;
   }
   const std::string crit = "R^2 >= 0.95 of the fit and >= 0.9 of the semi-log line, every run";
-  const std::string what = "A_t follows A_inf (1 - exp(-(t - t0)/tau)) (Fig. 2b)";
   const std::string paper = "every run on the law; semi-log insets straight";
   if (n == 0)
     return claim(what, paper, "no run has a growth fit", "cannot tell (no growth fit)", crit);
@@ -244,6 +246,8 @@ nlohmann::json claim_row(const nlohmann::json& a) {
   copy("steady", "phi_inf_deg_bootstrap_stderr", "phi_inf_bootstrap_stderr_deg");
   copy("growth", "r2", "growth_r2");
   copy("growth", "semilog_r2", "semilog_r2");
+  copy("growth_count", "r2", "growth_count_r2");
+  copy("growth_count", "semilog_r2", "growth_count_semilog_r2");
   copy("steady", "surface_fit_residual_m", "surface_fit_residual_m");
   copy("growth", "gamma_per_s", "gamma_per_s");
   copy("steady", "phi_inf_deg", "phi_inf_deg");
@@ -257,12 +261,18 @@ nlohmann::json claim_row(const nlohmann::json& a) {
 nlohmann::json judge_claims(const nlohmann::json& runs, double diameter,
                             const PaperNumbers& paper) {
   nlohmann::json claims = nlohmann::json::array();
-  claims.push_back(growth_claim(runs));
+  claims.push_back(growth_claim(runs, "growth_r2", "semilog_r2",
+                                "A_t follows A_inf (1 - exp(-(t - t0)/tau)) (Fig. 2b)"));
   claims.push_back(flat_surface_claim(runs, diameter));
   claims.push_back(tan_phi_claim(runs, paper));
   claims.push_back(gamma_claim(runs));
   claims.push_back(speeds_claim(runs, paper));
-  claims.push_back(gamma_paper_h_claim(runs, paper)); // last: earlier indices stay
+  claims.push_back(gamma_paper_h_claim(runs, paper)); // appended: earlier indices stay
+  // The paper computes A_t "from the number of grains belonging to the SSH"
+  // (its section 3): the static-grain count's fit, beside the fields' above.
+  claims.push_back(growth_claim(runs, "growth_count_r2", "growth_count_semilog_r2",
+                                "A_t counted as the paper counts it (static grains) follows "
+                                "A_inf (1 - exp(-(t - t0)/tau)) (Fig. 2b)"));
   return claims;
 }
 

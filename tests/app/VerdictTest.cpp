@@ -27,6 +27,8 @@ nlohmann::json holding_runs() {
     const double e = k == 0 ? 0.005 : (k == 2 ? -0.005 : 0.0);
     runs.push_back({{"growth_r2", 0.99},
                     {"semilog_r2", 0.95},
+                    {"growth_count_r2", 0.98},
+                    {"growth_count_semilog_r2", 0.97},
                     {"surface_fit_residual_m", 0.3 * d},
                     {"tan_phi_inf", p.mu_i + p.mu_w * h[k] / w[k] + e},
                     {"flow_height_m", h[k]},
@@ -40,7 +42,7 @@ nlohmann::json holding_runs() {
 
 TEST(Verdicts, EveryClaimHoldsOnThePapersLaw) {
   const auto c = judge_claims(holding_runs(), d);
-  ASSERT_EQ(c.size(), 6u);
+  ASSERT_EQ(c.size(), 7u);
   for (std::size_t k = 0; k < c.size(); ++k)
     EXPECT_EQ(verdict(c, k), "holds") << c[k].dump();
 }
@@ -49,6 +51,7 @@ TEST(Verdicts, EachClaimFailsWithHowMuch) {
   auto runs = holding_runs();
   for (auto& r : runs) {
     r["growth_r2"] = 0.80;
+    r["growth_count_semilog_r2"] = 0.85;
     r["surface_fit_residual_m"] = 2.5 * d;
     r["tan_phi_inf"] = r["tan_phi_inf"].get<double>() + 0.5;         // mu_i too large by 0.5
     r["gamma_per_s"] = 0.3 + 6.0 * r["flow_height_m"].get<double>(); // an intercept
@@ -61,6 +64,23 @@ TEST(Verdicts, EachClaimFailsWithHowMuch) {
   EXPECT_EQ(verdict(c, 2), "does not hold (mu_i off by +0.500)");
   EXPECT_TRUE(starts(verdict(c, 3), "does not hold (intercept 0.3")) << verdict(c, 3);
   EXPECT_EQ(verdict(c, 4), "does not hold (v_surface <= v_up in 4 of 4 runs)");
+  EXPECT_EQ(verdict(c, 6), "does not hold (R^2 down to 0.980, semi-log R^2 down to 0.850)");
+}
+
+// The paper counts A_t in grains: claim 6 judges the static-grain count's
+// fit on its own, so the fields' fit failing leaves it holding, and a run
+// with only the fields' fit is not counted in it.
+TEST(Verdicts, TheGrainCountsGrowthIsJudgedApartFromTheFields) {
+  auto runs = holding_runs();
+  for (auto& r : runs)
+    r["growth_r2"] = 0.92;
+  runs[3].erase("growth_count_r2");
+  runs[3].erase("growth_count_semilog_r2");
+  const auto c = judge_claims(runs, d);
+  EXPECT_TRUE(starts(verdict(c, 0), "does not hold (R^2 down to 0.920")) << verdict(c, 0);
+  EXPECT_EQ(verdict(c, 6), "holds") << c[6].dump();
+  EXPECT_NE(c[6]["measured"].get<std::string>().find("over 3 runs"), std::string::npos)
+      << c[6].dump();
 }
 
 // Claim 5 reads h as the paper computes it from tan(phi_inf), not the
@@ -101,6 +121,7 @@ TEST(Verdicts, ADegenerateTableCannotTellTheLines) {
   const auto c = judge_claims(runs, d);
   EXPECT_EQ(verdict(c, 0), "holds");
   EXPECT_EQ(verdict(c, 1), "holds");
+  EXPECT_EQ(verdict(c, 6), "holds");
   EXPECT_EQ(verdict(c, 2), "cannot tell (every run has the same abscissa: no slope to fit)");
   EXPECT_EQ(verdict(c, 3), "cannot tell (every run has the same abscissa: no slope to fit)");
   EXPECT_EQ(verdict(c, 4), "cannot tell (no run in which both families are detected)");
