@@ -1,5 +1,7 @@
 #include "app/ReproducePlan.hpp"
 
+#include "core/Sha256.hpp"
+
 #include "app/Ensemble.hpp"
 #include "app/Summary.hpp"
 #include "app/Verdicts.hpp"
@@ -174,7 +176,18 @@ ReproPlan reproduce_plan(bool quick) {
 }
 
 namespace {
-// A kept result must come from the job the plan would run now.
+// SHA-256 of a scene file's text: the same --set on an edited scene is
+// another run.
+std::string scene_sha256(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Sha256 h;
+  h.update(text.data(), text.size());
+  return h.hex_digest();
+}
+
+// A kept result must come from the job the plan would run now: the same
+// settings, and (when it was kept with one) the same scene text.
 void check_kept(const fs::path& kept, const PoolJob& job) {
   const fs::path run = kept / "run.json";
   if (!fs::exists(run)) return; // results of a version that did not keep run.json
@@ -183,6 +196,10 @@ void check_kept(const fs::path& kept, const PoolJob& job) {
     throw RunError(fmt::format("{}: kept with the settings {}, but this plan runs it with {}; "
                                "give --results another folder for this plan",
                                run.string(), j["sets"].dump(), nlohmann::json(job.sets).dump()));
+  if (j.contains("scene_sha256") && j["scene_sha256"] != scene_sha256(job.scene))
+    throw RunError(fmt::format("{}: kept from another text of {}; give --results another folder "
+                               "for this scene",
+                               run.string(), job.scene));
 }
 } // namespace
 
@@ -231,6 +248,7 @@ void keep_results(const PoolJob& job, const std::string& out, const std::string&
                           "state_sha256", "dt_s", "t_c_s", "neighbor_rebuilds", "threads"})
       if (s.contains(k)) keep[k] = s[k];
     keep["sets"] = job.sets;
+    keep["scene_sha256"] = scene_sha256(job.scene);
     write_json_atomically((to / "run.json").string(), keep);
   }
   if (paper_channel) write_growth_series(job.dir, (to / "growth.csv").string());

@@ -151,6 +151,41 @@ TEST(ReproducePlan, AResultKeptWithOtherSettingsIsRefused) {
   EXPECT_TRUE(jobs().empty());
 }
 
+// The same settings on an edited scene are another run: a result kept with
+// the scene text's SHA-256 is refused when the text has changed since.
+TEST(ReproducePlan, AResultKeptFromAnEditedSceneIsRefused) {
+  const std::string results = "/tmp/hf_reproduce_edited_scene_test";
+  const std::string scene = results + "/scene.toml";
+  fs::remove_all(results);
+  ReproPlan plan;
+  ReproPoint p;
+  p.name = "w10_q150";
+  p.seeds = 1;
+  plan.points = {p};
+  fs::create_directories(results + "/w10_q150/seed_1");
+  std::ofstream(scene) << "[time]\nduration = 1.0\n";
+  write_json_atomically(results + "/w10_q150/seed_1/analysis.json", analysis(3, 53, 0.2));
+  // keep_results writes run.json from the run's summary and the job.
+  PoolJob job;
+  job.scene = scene;
+  job.sets = {"scene.seed=1"};
+  job.dir = "/tmp/out/w10_q150/seed_1";
+  fs::create_directories(job.dir);
+  write_json_atomically(job.dir + "/analysis.json", analysis(3, 53, 0.2));
+  write_json_atomically(job.dir + "/summary.json", {{"scene", "ssh_w10"}});
+  keep_results(job, "/tmp/out", results, false);
+  auto jobs = [&] { return plan_jobs(plan, "/tmp/out", results, [&](auto) { return scene; }); };
+  EXPECT_TRUE(jobs().empty()) << "the same text: kept";
+  std::ofstream(scene) << "[time]\nduration = 2.0\n";
+  try {
+    jobs();
+    FAIL() << "a result of another scene text was taken";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("another text of " + scene), std::string::npos)
+        << e.what();
+  }
+}
+
 // Three seeds of one point give no line, whatever their R^2: the fit of
 // tan(phi_inf) against h/W "held" on such rows (mu_i = 4.5 +- 9.8).
 TEST(ReproducePlan, SeedsOfOnePointGiveNoLine) {
