@@ -1,13 +1,13 @@
 // Dense-bed throughput: a settled bed of 20,000 polydisperse grains
 // (scenes/bench_bed.toml: hooke + linear_history, mu = 0.5, dt = t_c/50),
 // timed on 1 and 2 threads; then the time per particle-step for beds of
-// 1e3, 1e4 and 1e5 grains (cut from, or tiled side by side from, the settled
-// bed), which should stay flat if the step is O(N).
+// 1e3, 1e4, 1e5 and 1e6 grains (cut from, or tiled side by side from, the
+// settled bed), which should stay flat if the step is O(N).
 //
 // The bed is poured at k_n = 1e3 N/m until its kinetic energy is below 1e-8 J
 // and then relaxed at the benchmark law (as ../shared/peers/bench/in.settle.lmp).
 //
-// Usage: bench_dense_bed [--steps N] [--settle-steps N]
+// Usage: bench_dense_bed [--steps N] [--settle-steps N] [--scaling-only]
 #include "contact/Registry.hpp"
 #include "contact/Restitution.hpp"
 #include "scene/Build.hpp"
@@ -92,11 +92,37 @@ ParticleStore reshape(const ParticleStore& bed, double box_x, double cut, int ti
 
 } // namespace
 
+// Time per particle-step on 2 threads for beds cut from, or tiled along x
+// from, the settled 40 mm bed: about 1e3, 1e4, 1e5 and 1e6 grains. Each
+// size runs steps x 2e4 / N steps (200 at least), so every size does about
+// the same work.
+void print_scaling(const SceneSpec& spec, const DerivedQuantities& derived,
+                   const ParticleStore& bed, std::int64_t steps) {
+  fmt::print("\nscaling (2 threads): time per particle-step\n");
+  fmt::print("{:>10} {:>10} {:>16}\n", "grains", "steps", "ns/particle-step");
+  struct Size {
+    double cut;
+    int tiles;
+  };
+  for (const Size sz : {Size{0.002, 1}, Size{0.02, 1}, Size{0.04, 5}, Size{0.04, 50}}) {
+    ParticleStore shaped = reshape(bed, 0.04, sz.cut, sz.tiles);
+    auto run = with_law(spec, derived, shaped, sz.tiles > 1 ? 0.04 * sz.tiles : 0.04);
+    const std::size_t m = run->particles().size();
+    const std::int64_t k =
+        std::max<std::int64_t>(200, steps * 20000 / static_cast<std::int64_t>(m));
+    const double wall = time_steps(*run, k, 2);
+    fmt::print("{:>10} {:>10} {:>16.1f}\n", m, k, wall / (static_cast<double>(m) * k) * 1e9);
+  }
+}
+
 int main(int argc, char** argv) {
   std::int64_t steps = 5000, settle_steps = 200000;
-  for (int k = 1; k + 1 < argc; k += 2) {
-    if (!std::strcmp(argv[k], "--steps")) steps = std::stoll(argv[k + 1]);
-    if (!std::strcmp(argv[k], "--settle-steps")) settle_steps = std::stoll(argv[k + 1]);
+  bool scaling_only = false; // --scaling-only: settle, then the scaling table alone
+  for (int k = 1; k < argc; ++k) {
+    if (!std::strcmp(argv[k], "--scaling-only")) scaling_only = true;
+    if (k + 1 < argc && !std::strcmp(argv[k], "--steps")) steps = std::stoll(argv[++k]);
+    if (k + 1 < argc && !std::strcmp(argv[k], "--settle-steps"))
+      settle_steps = std::stoll(argv[++k]);
   }
   const std::string scene = std::string(HEAPFLOW_SOURCE_DIR) + "/scenes/bench_bed.toml";
   const SceneSpec spec = load_scene(scene);
@@ -143,6 +169,10 @@ int main(int argc, char** argv) {
   fmt::print("settled in {:.1f} s: bed top {:.1f} mm, largest speed {:.3g} m/s\n\n",
              seconds_since(t_settle), top * 1e3, vmax);
 
+  if (scaling_only) {
+    print_scaling(spec, bench.derived, sim->particles(), steps);
+    return 0;
+  }
   const std::size_t n = sim->particles().size();
   std::size_t contacts = 0;
   {
@@ -210,21 +240,6 @@ int main(int argc, char** argv) {
     fmt::print("{:>44} {:>16.1f}\n", e.name, wall / (static_cast<double>(n) * steps) * 1e9);
   }
 
-  fmt::print("\nscaling (2 threads): time per particle-step\n");
-  fmt::print("{:>10} {:>10} {:>16}\n", "grains", "steps", "ns/particle-step");
-  const int threads = 2;
-  struct Size {
-    double cut;
-    int tiles;
-  };
-  for (const Size sz : {Size{0.002, 1}, Size{0.02, 1}, Size{0.04, 5}}) {
-    ParticleStore shaped = reshape(sim->particles(), 0.04, sz.cut, sz.tiles);
-    auto run = with_law(spec, bench.derived, shaped, sz.tiles > 1 ? 0.04 * sz.tiles : 0.04);
-    const std::size_t m = run->particles().size();
-    const std::int64_t k =
-        std::max<std::int64_t>(200, steps * 20000 / static_cast<std::int64_t>(m));
-    const double wall = time_steps(*run, k, threads);
-    fmt::print("{:>10} {:>10} {:>16.1f}\n", m, k, wall / (static_cast<double>(m) * k) * 1e9);
-  }
+  print_scaling(spec, bench.derived, sim->particles(), steps);
   return 0;
 }
