@@ -67,9 +67,10 @@ std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantit
   return std::make_unique<Simulation>(std::move(setup));
 }
 
-double time_steps(Simulation& sim, std::int64_t steps, int threads) {
+double time_steps(Simulation& sim, std::int64_t steps, int threads, bool profile = false) {
   omp_set_num_threads(threads);
   sim.step(200); // warm-up: caches, history
+  sim.set_profiling(profile);
   const auto t0 = std::chrono::steady_clock::now();
   sim.step(steps);
   return seconds_since(t0);
@@ -99,7 +100,8 @@ ParticleStore reshape(const ParticleStore& bed, double box_x, double cut, int ti
 void print_scaling(const SceneSpec& spec, const DerivedQuantities& derived,
                    const ParticleStore& bed, std::int64_t steps) {
   fmt::print("\nscaling (2 threads): time per particle-step\n");
-  fmt::print("{:>10} {:>10} {:>16}\n", "grains", "steps", "ns/particle-step");
+  fmt::print("{:>10} {:>10} {:>16} {:>9} {:>9} {:>9} {:>9}\n", "grains", "steps",
+             "ns/particle-step", "pairs", "walls", "verlet", "rebuilds");
   struct Size {
     double cut;
     int tiles;
@@ -110,8 +112,15 @@ void print_scaling(const SceneSpec& spec, const DerivedQuantities& derived,
     const std::size_t m = run->particles().size();
     const std::int64_t k =
         std::max<std::int64_t>(200, steps * 20000 / static_cast<std::int64_t>(m));
-    const double wall = time_steps(*run, k, 2);
-    fmt::print("{:>10} {:>10} {:>16.1f}\n", m, k, wall / (static_cast<double>(m) * k) * 1e9);
+    const double wall = time_steps(*run, k, 2, true);
+    // Where the time goes, in ns per particle-step: the pair forces, the
+    // reduction with the wall contacts, the integration, and the rebuilds
+    // (grid, sort, lists, history) with their count.
+    const StepProfile& p = run->profile();
+    const double per = 1e9 / (static_cast<double>(m) * static_cast<double>(k));
+    fmt::print("{:>10} {:>10} {:>16.1f} {:>9.1f} {:>9.1f} {:>9.1f} {:>5.1f} ({})\n", m, k,
+               wall * per, p.pair_forces * per, p.reduce_walls * per, p.integrate * per,
+               p.neighbor * per, p.rebuilds);
   }
 }
 

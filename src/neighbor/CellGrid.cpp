@@ -46,6 +46,7 @@ void CellGrid::bin(const ParticleStore& s, double cell_size, const PeriodicBox& 
     m_lo[d] = lo[d];
     m_inv_edge[d] = periodic[d] ? k / extent[d] : 1.0 / edge;
   }
+  number_cells();
   const std::size_t ncells = static_cast<std::size_t>(m_dims[0]) * m_dims[1] * m_dims[2];
   m_cell_of.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
@@ -72,9 +73,27 @@ void CellGrid::bin(const ParticleStore& s, double cell_size, const PeriodicBox& 
     m_order[fill[m_cell_of[i]]++] = static_cast<std::uint32_t>(i);
 }
 
+void CellGrid::number_cells() {
+  int slow = 2;
+  for (int d : {1, 0})
+    if (m_dims[d] > m_dims[slow]) slow = d;
+  int k = 1;
+  m_axes[0] = slow;
+  for (int d : {2, 1, 0})
+    if (d != slow) m_axes[k++] = d;
+  m_stride[m_axes[2]] = 1;
+  m_stride[m_axes[1]] = m_dims[m_axes[2]];
+  m_stride[m_axes[0]] = m_dims[m_axes[2]] * m_dims[m_axes[1]];
+}
+
 std::array<int, 3> CellGrid::coords(std::uint32_t cell) const {
   const int c = static_cast<int>(cell);
-  return {c % m_dims[0], (c / m_dims[0]) % m_dims[1], c / (m_dims[0] * m_dims[1])};
+  std::array<int, 3> out{};
+  const int fast = m_axes[2], mid = m_axes[1];
+  out[fast] = c % m_dims[fast];
+  out[mid] = (c / m_dims[fast]) % m_dims[mid];
+  out[m_axes[0]] = c / (m_dims[fast] * m_dims[mid]);
+  return out;
 }
 
 } // namespace hf

@@ -46,7 +46,8 @@ void Simulation::rebuild_neighbors(std::vector<std::uint32_t> new_to_old) {
   const double cell = cell_size();
   m_grid.bin(m_store, cell, m_box);
   // Spatial sort: particles of one cell become neighbours in memory, so the
-  // contact loops read nearby cache lines (counting sort by cell, stable).
+  // contact loops read nearby cache lines (counting sort by cell, stable; the
+  // cells numbered with their longest axis slowest, CellGrid.hpp).
   // (A Z-order curve of the cells halves the pairs between the contact pass's
   // row groups, but was slower on 2 threads: the threads' boundary is then no
   // longer one plane, and grains on it cross between the cores' caches.)
