@@ -180,10 +180,8 @@ namespace {
 // another run.
 std::string scene_sha256(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  Sha256 h;
-  h.update(text.data(), text.size());
-  return h.hex_digest();
+  return sha256_hex(
+      std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
 }
 
 // A kept result must come from the job the plan would run now: the same

@@ -64,7 +64,7 @@ double Hopper::follow_surface(const ParticleStore& s) const {
   p.x_min = m_p.region_min.x();
   p.x_max = m_p.region_max.x();
   p.width = m_p.region_max.y() - m_p.region_min.y();
-  p.column = 2.0 * d; // enough grains per bin for a solid fraction (W d^2 / ...)
+  p.column = 2.0 * d; // a bin of 2 d x W x d holds about 2 W / d grains when packed
   p.layer = d;
   p.z_top = m_p.region_min.z() + m_rise; // below the box as it stands
   p.falling_vz = 0.5 * m_p.velocity.z(); // the loader requires velocity.z < 0

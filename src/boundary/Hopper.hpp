@@ -34,8 +34,6 @@ public:
   void write_state(std::ostream& out) const override;
   void read_state(std::istream& in) override;
   const Params& params() const { return m_p; }
-  // How far the box stands above region_min.z now [m] (0 for a fixed box).
-  double rise() const { return m_rise; }
   // Steering (src/steer): a new rate [particles/s] and insertion box [m],
   // from the next call on. Grains owed under the old rate stay owed.
   void set_rate(double rate) { m_p.rate = rate; }

@@ -21,4 +21,7 @@ private:
   std::unique_ptr<Impl> m_impl;
 };
 
+// The hex SHA-256 of a whole string (a checkpoint's payload, a scene's text).
+std::string sha256_hex(const std::string& bytes);
+
 } // namespace hf

@@ -19,12 +19,6 @@ constexpr char kMagic[8] = {'H', 'F', 'C', 'K', 'P', 'T', '2', '\n'};
 constexpr char kMagicV1[8] = {'H', 'F', 'C', 'K', 'P', 'T', '1', '\n'};
 constexpr std::size_t kDigest = 64; // hex SHA-256
 
-std::string digest(const std::string& payload) {
-  Sha256 h;
-  h.update(payload.data(), payload.size());
-  return h.hex_digest();
-}
-
 void write_header(std::ostream& out, const CheckpointHeader& h) {
   write_string(out, h.scene);
   write_string(out, h.scene_text);
@@ -75,7 +69,7 @@ std::string read_payload(const std::string& dir, int& version) {
     throw RunError(fmt::format("{}: truncated or padded: {} bytes where the header says {}", path,
                                file.size(), expect));
   std::string payload = file.substr(sizeof kMagic + sizeof size, size);
-  if (digest(payload) != file.substr(expect - kDigest))
+  if (sha256_hex(payload) != file.substr(expect - kDigest))
     throw RunError(fmt::format("{}: corrupted: the SHA-256 of its content does not match", path));
   return payload;
 }
@@ -101,7 +95,7 @@ std::string checkpoint_bytes(const CheckpointHeader& header, const Simulation& s
   std::ostringstream file;
   file.write(kMagic, sizeof kMagic);
   write_pod(file, static_cast<std::uint64_t>(payload.size()));
-  file << payload << digest(payload);
+  file << payload << sha256_hex(payload);
   return file.str();
 }
 
