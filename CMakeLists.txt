@@ -12,6 +12,9 @@ endif()
 option(HEAPFLOW_WERROR "Treat warnings as errors" OFF)
 option(HEAPFLOW_TESTS "Build the tests" ON)
 option(HEAPFLOW_BENCH "Build the benchmarks" ON)
+# OFF: the core, the CLI without its drawing commands (render, demo, sweep,
+# reproduce, study) and the core tests, with no VTK, OSMesa, MPI or ImGui.
+option(HEAPFLOW_RENDER "Build render/, the commands that draw and the front end" ON)
 set(HEAPFLOW_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 
 add_compile_options(-Wall -Wextra)
@@ -69,10 +72,26 @@ if(HDF5_IS_PARALLEL)
   message(FATAL_ERROR "found a parallel HDF5 (${HDF5_C_INCLUDE_DIRS}); heapflow needs the serial one")
 endif()
 
+# Each module exposes only its own folder, through an include root of its
+# own that holds one link to it: build/include/<module>/<module> -> its
+# sources. So "contact/X.hpp" is found from contact and from the modules that
+# link it, never from a module below.
+function(heapflow_include_root target folder source)
+  set(root ${PROJECT_BINARY_DIR}/include/${folder})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${source} ${root}/${folder} SYMBOLIC)
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
+
 # render/ first: it defines heapflow_render_executable(), which src/app uses.
-add_subdirectory(render)
+if(HEAPFLOW_RENDER)
+  add_subdirectory(render)
+endif()
 add_subdirectory(src)
-add_subdirectory(ui) # optional: sets HEAPFLOW_HAVE_UI
+set(HEAPFLOW_HAVE_UI OFF)
+if(HEAPFLOW_RENDER)
+  add_subdirectory(ui) # optional: sets HEAPFLOW_HAVE_UI
+endif()
 
 if(HEAPFLOW_TESTS)
   enable_testing()

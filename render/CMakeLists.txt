@@ -8,7 +8,7 @@ find_library(OSMESA_LIBRARY OSMesa REQUIRED) # Debian: libosmesa6-dev
 
 add_library(hf_render STATIC OsMesaContext.cpp Canvas.cpp ColorMap.cpp SceneGeometry.cpp Snapshot.cpp
                               Chart.cpp Figures.cpp StudyFigures.cpp Movie.cpp ImageCompare.cpp)
-target_include_directories(hf_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+heapflow_include_root(hf_render render ${CMAKE_CURRENT_SOURCE_DIR})
 # OSMesa first: its gl* symbols must win over glvnd's libGL stubs, which would
 # dispatch to no context (vtk-osmesa.md).
 target_link_libraries(hf_render PUBLIC ${OSMESA_LIBRARY} hf_io hf_analysis nlohmann_json::nlohmann_json

@@ -1,9 +1,11 @@
 # One static library per module; target_link_libraries encodes the design's
-# dependency direction (ARCHITECTURE.md), so an include against it fails to build.
+# dependency direction (ARCHITECTURE.md), and each module's include root
+# (heapflow_include_root, top-level CMakeLists.txt) holds its own folder only,
+# so an include against the direction fails to build (tests/layering).
 function(heapflow_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS;PUBLIC_LIBS" ${ARGN})
   add_library(hf_${name} STATIC ${M_SOURCES})
-  target_include_directories(hf_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  heapflow_include_root(hf_${name} ${name} ${PROJECT_SOURCE_DIR}/src/${name})
   target_link_libraries(hf_${name} PUBLIC ${M_DEPS} ${M_PUBLIC_LIBS})
 endfunction()
 
@@ -59,17 +61,26 @@ heapflow_module(io
 target_include_directories(hf_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hf_io PUBLIC ${HDF5_C_LIBRARIES})
 
-add_library(hf_app STATIC app/RunCommand.cpp app/RunAnalysis.cpp app/Ensemble.cpp app/RunPool.cpp app/ReproducePlan.cpp app/Verdicts.cpp app/EnergyGuard.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
+add_library(hf_app STATIC app/Cli.cpp app/RunCommand.cpp app/RunAnalysis.cpp app/Ensemble.cpp app/RunPool.cpp app/ReproducePlan.cpp app/Verdicts.cpp app/EnergyGuard.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
                           app/Summary.cpp app/Progress.cpp app/HtmlReport.cpp
                           app/SteerSession.cpp app/SteerScript.cpp)
+heapflow_include_root(hf_app app ${PROJECT_SOURCE_DIR}/src/app)
 target_link_libraries(hf_app PUBLIC hf_scene hf_observe hf_io hf_analysis CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(heapflow app/main.cpp)
+if(NOT HEAPFLOW_RENDER)
+  # The CLI without the commands that draw (app/main.cpp).
+  target_compile_definitions(heapflow PRIVATE HEAPFLOW_HAVE_RENDER=0)
+  target_link_libraries(heapflow PRIVATE hf_app)
+  return()
+endif()
 # The commands that draw (render/, VTK) are their own library, so the core
-# and hf_app build and test without VTK.
+# and hf_app build and test without VTK (HEAPFLOW_RENDER=OFF).
 find_package(MPI REQUIRED COMPONENTS C) # Debian: libopenmpi-dev; only `heapflow sweep` uses it
-add_library(hf_app_render STATIC app/RenderCommand.cpp app/DemoCommand.cpp app/SweepCommand.cpp
-                                 app/ReproduceCommand.cpp app/ReproduceReport.cpp app/ReproduceDoc.cpp app/StudyCommand.cpp)
+add_library(hf_app_render STATIC app/CliRender.cpp app/RenderCommand.cpp app/DemoCommand.cpp
+                                 app/SweepCommand.cpp app/ReproduceCommand.cpp
+                                 app/ReproduceReport.cpp app/ReproduceDoc.cpp app/StudyCommand.cpp)
 target_link_libraries(hf_app_render PUBLIC hf_app hf_render MPI::MPI_C)
 target_compile_definitions(hf_app_render PRIVATE HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_executable(heapflow app/main.cpp)
+target_compile_definitions(heapflow PRIVATE HEAPFLOW_HAVE_RENDER=1)
 target_link_libraries(heapflow PRIVATE hf_app_render)
 heapflow_render_executable(heapflow)

@@ -9,32 +9,44 @@ set(HF_TEST_DEFS
 # two 2-thread runs sharing 2 cores spin in each other's barriers (measured: 8x
 # slower). Tests that compare thread counts live in parallel_tests, which asks
 # ctest for both cores (PROCESSORS 2) so nothing runs beside it.
+#   heapflow_test(NAME PROCESSORS [BINARY] LIBS lib... SOURCES file...)
+# links only LIBS (so the contact tests rebuild with hf_contact alone); with
+# BINARY, tests/support and the heapflow binary too, which the test runs.
 function(heapflow_test name processors)
-  add_executable(${name} ${ARGN} support/TestSupport.cpp)
-  target_link_libraries(${name} PRIVATE hf_app GTest::gtest GTest::gtest_main)
+  cmake_parse_arguments(T "BINARY" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE ${HF_TEST_DEFS})
-  add_dependencies(${name} heapflow)
+  target_compile_definitions(${name} PRIVATE HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(T_BINARY)
+    target_sources(${name} PRIVATE support/TestSupport.cpp)
+    target_compile_definitions(${name} PRIVATE HEAPFLOW_BINARY="$<TARGET_FILE:heapflow>")
+    add_dependencies(${name} heapflow)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600 PROCESSORS ${processors} ENVIRONMENT OMP_NUM_THREADS=1)
 endfunction()
 
-heapflow_test(unit_tests 1 unit/RestitutionTest.cpp unit/NeighborListTest.cpp unit/SceneReaderTest.cpp
-              unit/HeapObserverTest.cpp unit/EffectSelectionTest.cpp unit/CoarseGrainTest.cpp
-              unit/FieldObserverTest.cpp unit/CoreShareTest.cpp
-              unit/TimeStepTest.cpp unit/RowTestTest.cpp unit/PairGatherTest.cpp
-              unit/VelocityVerletTest.cpp unit/StepsTest.cpp unit/PileSurfaceTest.cpp)
-heapflow_test(physics_tests 1 physics/CollisionTest.cpp physics/SlideToRollTest.cpp
-              physics/ConservationTest.cpp physics/HistoryTest.cpp physics/SettleBoxTest.cpp
-              physics/RollingResistanceTest.cpp physics/HopperTest.cpp
-              physics/HardCaseTest.cpp physics/MovingWallTest.cpp)
-heapflow_test(app_tests 1 app/BadSceneTest.cpp app/CommandLineTest.cpp app/SteerTest.cpp
-              app/EnsembleTest.cpp app/VerdictTest.cpp app/ReproducePlanTest.cpp)
-# Sweeps render their figures: hf_app_render.
-heapflow_test(sweep_tests 2 app/SweepTest.cpp)
-target_link_libraries(sweep_tests PRIVATE hf_app_render)
-heapflow_render_executable(sweep_tests)
-heapflow_test(io_tests 1 io/RunFileTest.cpp io/CheckpointTest.cpp)
+heapflow_test(contact_tests 1 LIBS hf_contact
+              SOURCES unit/RestitutionTest.cpp unit/RowTestTest.cpp unit/PairGatherTest.cpp
+                      unit/NeighborListTest.cpp unit/CoreShareTest.cpp)
+heapflow_test(analysis_tests 1 LIBS hf_analysis
+              SOURCES analysis/GrowthFitTest.cpp analysis/WaveSpeedsTest.cpp
+                      analysis/BootstrapTest.cpp)
+heapflow_test(unit_tests 1 BINARY LIBS hf_app
+              SOURCES unit/SceneReaderTest.cpp unit/HeapObserverTest.cpp
+                      unit/EffectSelectionTest.cpp unit/CoarseGrainTest.cpp
+                      unit/FieldObserverTest.cpp unit/TimeStepTest.cpp unit/VelocityVerletTest.cpp
+                      unit/StepsTest.cpp unit/PileSurfaceTest.cpp)
+heapflow_test(physics_tests 1 BINARY LIBS hf_app
+              SOURCES physics/CollisionTest.cpp physics/SlideToRollTest.cpp
+                      physics/ConservationTest.cpp physics/HistoryTest.cpp
+                      physics/SettleBoxTest.cpp physics/RollingResistanceTest.cpp
+                      physics/HopperTest.cpp physics/HardCaseTest.cpp physics/MovingWallTest.cpp)
+heapflow_test(app_tests 1 BINARY LIBS hf_app
+              SOURCES app/BadSceneTest.cpp app/CommandLineTest.cpp app/SteerTest.cpp
+                      app/EnsembleTest.cpp app/VerdictTest.cpp app/ReproducePlanTest.cpp)
+heapflow_test(io_tests 1 BINARY LIBS hf_app SOURCES io/RunFileTest.cpp io/CheckpointTest.cpp)
 # Preloaded into heapflow by the fault-injection test: SIGKILL at the K-th pwrite.
 add_library(kill_at_write SHARED support/KillAtWrite.cpp)
 target_link_libraries(kill_at_write PRIVATE ${CMAKE_DL_LIBS})
@@ -43,9 +55,15 @@ target_compile_options(kill_at_write PRIVATE -fno-sanitize=all)
 target_link_options(kill_at_write PRIVATE -fno-sanitize=all)
 target_compile_definitions(io_tests PRIVATE KILL_AT_WRITE_LIBRARY="$<TARGET_FILE:kill_at_write>")
 add_dependencies(io_tests kill_at_write)
-heapflow_test(analysis_tests 1 analysis/GrowthFitTest.cpp analysis/WaveSpeedsTest.cpp
-              analysis/BootstrapTest.cpp)
-heapflow_test(parallel_tests 2 parallel/ThreadCountTest.cpp)
+heapflow_test(parallel_tests 2 BINARY LIBS hf_app SOURCES parallel/ThreadCountTest.cpp)
+if(HEAPFLOW_RENDER)
+  # Sweeps render their figures: hf_app_render.
+  heapflow_test(sweep_tests 2 BINARY LIBS hf_app_render SOURCES app/SweepTest.cpp)
+  heapflow_render_executable(sweep_tests)
+endif()
+
+# Includes against the modules' direction fail to build (layering/).
+add_subdirectory(layering)
 
 # A Python test (Debian's python3 and its packages, installed by
 # scripts/setup) run on the heapflow binary: NAME SCRIPT TIMEOUT ARGS...
@@ -65,6 +83,7 @@ heapflow_python_test(RunFile.ReadableWithMeshio io/read_run_meshio.py 120
 heapflow_python_test(RunFile.FieldsIndexMatches io/read_fields_xdmf.py 120
                      ${HF_SCENES}/channel_fields.toml /tmp/hf_fields_xdmf)
 
+if(HEAPFLOW_RENDER)
 # The reports open in headless Chromium (Debian's chromium), moved away from
 # their folder: every figure decodes, the tables are there, the screenshot is
 # not blank. The reproduce report is made from the committed study results.
@@ -128,6 +147,7 @@ if(HEAPFLOW_HAVE_UI)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(UI.ARefusedScriptValueIsExit2 UI.AScreenshotUnlikeItsBaselineIsExit1
                        PROPERTIES TIMEOUT 120 ENVIRONMENT "${ui_env}")
+endif()
 endif()
 
 # The scene fuzzer (tests/fuzz/SceneFuzz.cpp): seeded mutations of every

@@ -4,6 +4,7 @@
 #include "app/ObserverFactory.hpp"
 #include "app/Progress.hpp"
 #include "app/Summary.hpp"
+#include "contact/Registry.hpp"
 #include "core/CoreShare.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
@@ -352,6 +353,7 @@ nlohmann::json scene_info(const SceneSpec& spec, const BuiltScene& built) {
   j["skin_m"] = d.skin;
   j["history_doubles_per_contact"] = built.sim->contact().history_per_contact();
   j["passes"] = built.sim->passes();
+  j["pair_kernel"] = pair_kernel_name();
   std::vector<std::string> obs;
   if (spec.observe.pair_collision) obs.push_back("pair_collision");
   if (spec.observe.wall_collision) obs.push_back("wall_collision");
@@ -389,7 +391,8 @@ std::string format_info(const nlohmann::json& j) {
                   j["dt_s"].get<double>(), j["steps_per_collision"].get<double>(),
                   j["steps"].get<std::int64_t>(), j["simulated_time_s"].get<double>(),
                   j["skin_m"].get<double>());
-  out += "passes, in order, every step:\n";
+  out += fmt::format("passes, in order, every step (pair kernel: {}):\n",
+                     j["pair_kernel"].get<std::string>());
   int k = 1;
   for (const auto& p : j["passes"])
     out += fmt::format("  {}. {}\n", k++, p.get<std::string>());

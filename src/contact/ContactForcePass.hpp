@@ -13,10 +13,7 @@
 #include "contact/ContactLaw.hpp"
 #include "contact/ContactPass.hpp"
 #include "contact/PairBlock.hpp"
-#include "contact/PairGather.hpp"
-#include "contact/PairScatter.hpp"
-#include "contact/RowTest.hpp"
-#include "contact/RowTestAvx512.hpp"
+#include "contact/PairKernel.hpp"
 #include "core/BinaryIO.hpp"
 
 #include <cmath>
@@ -89,13 +86,8 @@ private:
   static constexpr int B = SlotLayout<Law>::size;
   static constexpr int kLever = SlotLayout<Law>::lever, kRoll = SlotLayout<Law>::roll;
   using Load = GrainLoad<Law::produces_torque>;
-  // The four-wide gather and scatter (contact/PairGather.hpp, PairScatter.hpp)
-  // serve the laws with a tangential role and no rolling one.
-#ifdef HF_SIMD4
-  static constexpr bool kFourWide = Law::has_tangential && !Law::has_rolling;
-#else
-  static constexpr bool kFourWide = false;
-#endif
+  // The four-wide gather and scatter (contact/PairKernel.hpp).
+  static constexpr bool kFourWide = PairKernel::four_wide<Law>;
 
   // A grain's force [N] and, if the law makes any, torque [N m].
   static void store_load(ParticleStore& s, std::size_t i, double fx, double fy, double fz,
@@ -128,15 +120,13 @@ private:
       for (int c = count; c < count + kAhead + kRowTestPad; ++c)
         lanes.hi[c] = 0;
       if constexpr (kFourWide) {
-#ifdef HF_SIMD4
         for (int c = count; c < count + kRowTestPad; ++c)
           lanes.lo[c] = lanes.entry[c] = 0;
         for (int c = 0; c < count; c += 4) {
           for (int l = 0; l < 4; ++l)
             __builtin_prefetch(&motion[lanes.hi[c + kAhead + l]]);
-          gather_four<Law, Periodic>(pos, motion, pl, lx, ly, c, history, lanes);
+          PairKernel::gather<Law, Periodic>(pos, motion, pl, lx, ly, c, history, lanes);
         }
-#endif
       } else {
         for (int c = 0; c < count; ++c) {
           __builtin_prefetch(&motion[lanes.hi[c + kAhead]]);
@@ -154,10 +144,8 @@ private:
     // contact straight onto grain i keeps i's sum in list order.
     const ScatterTo<Law::produces_torque> to{m_load.data(), buffer, pos, kInGroup};
     if constexpr (kFourWide) {
-#ifdef HF_SIMD4
       for (int c = 0; c < count; c += 4)
-        scatter_four<Law>(b, c, std::min(4, count - c), to);
-#endif
+        PairKernel::scatter<Law>(b, c, std::min(4, count - c), to);
     } else {
       for (int c = 0; c < count; ++c)
         scatter_contact<Law>(b, c, to);
@@ -168,9 +156,7 @@ private:
   static std::size_t group_rows(std::size_t n) {
     return std::max<std::size_t>(kMinGroupRows, (n + kGroups - 1) / kGroups);
   }
-  static std::size_t group_count(std::size_t n) {
-    return (n + group_rows(n) - 1) / group_rows(n);
-  }
+  static std::size_t group_count(std::size_t n) { return (n + group_rows(n) - 1) / group_rows(n); }
 
   // After the lists change: which pairs cross into a later group, their
   // buffer slots (numbered in list order), and each partner's slots in row order.
@@ -211,13 +197,54 @@ private:
     m_buffer.assign(need, 0.0);
     // Every pair may have touched: the first pass forgets the history of those apart.
     m_touching.assign(pl.pairs() + kRowTestPad, 1);
-#ifdef HF_SIMD4
-    std::vector<std::size_t> group_first(groups);
-    for (std::size_t g = 0; g < groups; ++g)
-      group_first[g] = g * rows;
-    m_pair_rows.index(pl, group_first, m_group_row_before);
-#endif
+    if constexpr (PairKernel::wide) { // each pair's row, for the wide row test
+      std::vector<std::size_t> group_first(groups);
+      for (std::size_t g = 0; g < groups; ++g)
+        group_first[g] = g * rows;
+      m_pair_rows.index(pl, group_first, m_group_row_before);
+    }
     m_indexed = true;
+  }
+
+  // One group's pairs (rows begin .. end) through the row test into the
+  // block, and the block through the law whenever it is full: four or eight
+  // pairs at a time across the rows in a wide build, row by row otherwise
+  // (contact/PairKernel.hpp). The same contacts in the same order either way.
+  void pass_group(const RowTestIn& in, std::size_t grp, std::size_t begin, std::size_t end,
+                  std::unique_ptr<PairBlock<Law>>& block, RowTestOut& out, double dt) {
+    const PairList& pl = *in.pl;
+    std::uint32_t cross = m_group_cross_start[grp];
+    int count = 0;
+    if constexpr (PairKernel::wide) {
+      std::uint32_t k = pl.row_start[begin];
+      const std::uint32_t k_end = pl.row_start[end];
+      std::int32_t r = m_group_row_before[grp];
+      for (;;) {
+        count = PairKernel::test_pairs<Periodic, B, H>(in, m_pair_rows, k, k_end, r, cross, out,
+                                                       count, block->capacity);
+        if (k >= k_end) break;
+        flush(pl, in.lx, in.ly, *block, count, out.buffer, out.history, dt);
+        count = 0;
+      }
+    } else {
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
+        const int row_length = static_cast<int>(row_end - row_begin);
+        if (count + row_length > block->capacity) {
+          flush(pl, in.lx, in.ly, *block, count, out.buffer, out.history, dt);
+          count = 0;
+          if (row_length > block->capacity) { // a big grain among small ones
+            block = std::make_unique<PairBlock<Law>>(row_length);
+            out.entry = block->entry.data();
+            out.lo = block->lo.data();
+            out.slot = block->slot.data();
+          }
+        }
+        const std::uint32_t row = static_cast<std::uint32_t>(i);
+        count = test_row_scalar<Periodic, B, H>(in, row, row_begin, row_end, cross, out, count);
+      }
+    }
+    flush(pl, in.lx, in.ly, *block, count, out.buffer, out.history, dt);
   }
 
   void pair_pass(ParticleStore& s, const ForceContext& ctx) {
@@ -256,10 +283,8 @@ private:
       }
 #pragma omp barrier
       std::unique_ptr<PairBlock<Law>>& block = m_blocks[t];
-      const auto lanes_of = [&](PairBlock<Law>& b) {
-        return RowTestOut{b.entry.data(), b.lo.data(), b.slot.data(), touching, history, buffer};
-      };
-      RowTestOut out = lanes_of(*block);
+      RowTestOut out{
+          block->entry.data(), block->lo.data(), block->slot.data(), touching, history, buffer};
       // Each thread takes a contiguous run of groups, about its share of the
       // time the groups took at the last passes: mostly the same run from step
       // to step, so its grains stay in its core's cache.
@@ -277,43 +302,7 @@ private:
           m_load[i].fz = s.mass[i] * g.z();
         }
         const double started = omp_get_wtime();
-        std::uint32_t cross = m_group_cross_start[grp];
-        int count = 0;
-#ifdef HF_SIMD4
-        // Four (AVX2) or eight (AVX-512) pairs at a time across the rows,
-        // flushing the block when full.
-        std::uint32_t k = pl.row_start[begin];
-        const std::uint32_t k_end = pl.row_start[end];
-        std::int32_t r = m_group_row_before[grp];
-        for (;;) {
-#ifdef HF_SIMD8
-          count = test_pairs_avx512<Periodic, B, H>(in, m_pair_rows, k, k_end, r, cross, out, count,
-                                                    block->capacity);
-#else
-          count = test_pairs_avx2<Periodic, B, H>(in, m_pair_rows, k, k_end, r, cross, out, count,
-                                                  block->capacity);
-#endif
-          if (k >= k_end) break;
-          flush(pl, lx, ly, *block, count, buffer, history, dt);
-          count = 0;
-        }
-#else
-        for (std::size_t i = begin; i < end; ++i) {
-          const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
-          const int row_length = static_cast<int>(row_end - row_begin);
-          if (count + row_length > block->capacity) {
-            flush(pl, lx, ly, *block, count, buffer, history, dt);
-            count = 0;
-            if (row_length > block->capacity) { // a big grain among small ones
-              block = std::make_unique<PairBlock<Law>>(row_length);
-              out = lanes_of(*block);
-            }
-          }
-          const std::uint32_t row = static_cast<std::uint32_t>(i);
-          count = test_row_scalar<Periodic, B, H>(in, row, row_begin, row_end, cross, out, count);
-        }
-#endif
-        flush(pl, lx, ly, *block, count, buffer, history, dt);
+        pass_group(in, grp, begin, end, block, out, dt);
         // Smoothed, so that one slow step (another process) does not swing the split.
         m_group_time[grp] = 0.5 * m_group_time[grp] + 0.5 * (omp_get_wtime() - started);
       }

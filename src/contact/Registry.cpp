@@ -1,5 +1,7 @@
 #include "contact/Registry.hpp"
 
+#include "contact/PairKernel.hpp"
+
 #include <cmath>
 
 namespace hf {
@@ -21,6 +23,10 @@ std::unique_ptr<ContactPass> make_contact_pass(const ContactChoice& choice,
     return make_pass_cundall_strack(choice, params, periodic, walls);
   }
   return nullptr;
+}
+
+std::string pair_kernel_name() {
+  return PairKernel::name;
 }
 
 std::string to_string(DampingKind k) {

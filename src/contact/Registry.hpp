@@ -46,6 +46,10 @@ std::unique_ptr<ContactPass> make_pass_coulomb_viscous(const ContactChoice&,
 std::unique_ptr<ContactPass> make_pass_cundall_strack(const ContactChoice&,
                                                       const ContactParameters&, bool, bool);
 
+// The pair pass's kernel in this build: "avx512", "avx2" or "scalar"
+// (contact/PairKernel.hpp; the results are the same with any).
+std::string pair_kernel_name();
+
 std::string to_string(DampingKind k);
 std::string to_string(TangentialKind k);
 std::string to_string(RollingKind k);
