@@ -61,7 +61,7 @@ heapflow_module(io
 target_include_directories(hf_io PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(hf_io PUBLIC ${HDF5_C_LIBRARIES})
 
-add_library(hf_app STATIC app/Cli.cpp app/RunCommand.cpp app/RunAnalysis.cpp app/Ensemble.cpp app/RunPool.cpp app/ReproducePlan.cpp app/Verdicts.cpp app/EnergyGuard.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
+add_library(hf_app STATIC app/Cli.cpp app/RunCommand.cpp app/RunLoop.cpp app/RunAnalysis.cpp app/Ensemble.cpp app/RunPool.cpp app/ReproducePlan.cpp app/Verdicts.cpp app/EnergyGuard.cpp app/SeriesCommand.cpp app/ObserverFactory.cpp
                           app/Summary.cpp app/Progress.cpp app/HtmlReport.cpp
                           app/SteerSession.cpp app/SteerScript.cpp)
 heapflow_include_root(hf_app app ${PROJECT_SOURCE_DIR}/src/app)

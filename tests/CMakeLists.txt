@@ -45,7 +45,8 @@ heapflow_test(physics_tests 1 BINARY LIBS hf_app
                       physics/HopperTest.cpp physics/HardCaseTest.cpp physics/MovingWallTest.cpp)
 heapflow_test(app_tests 1 BINARY LIBS hf_app
               SOURCES app/BadSceneTest.cpp app/CommandLineTest.cpp app/SteerTest.cpp
-                      app/EnsembleTest.cpp app/VerdictTest.cpp app/ReproducePlanTest.cpp)
+                      app/EnsembleTest.cpp app/VerdictTest.cpp app/ReproducePlanTest.cpp
+                      app/RunLoopTest.cpp)
 heapflow_test(io_tests 1 BINARY LIBS hf_app SOURCES io/RunFileTest.cpp io/CheckpointTest.cpp)
 # Preloaded into heapflow by the fault-injection test: SIGKILL at the K-th pwrite.
 add_library(kill_at_write SHARED support/KillAtWrite.cpp)

@@ -3,6 +3,7 @@
 #include "app/EnergyGuard.hpp"
 #include "app/ObserverFactory.hpp"
 #include "app/Progress.hpp"
+#include "app/RunLoop.hpp"
 #include "app/Summary.hpp"
 #include "contact/Registry.hpp"
 #include "core/CoreShare.hpp"
@@ -48,12 +49,6 @@ void check_frames_fit(const SceneSpec& spec, std::int64_t steps, std::int64_t fr
                                double(space.available) / 1e9, out));
 }
 
-// The first multiple of `every` after `done`, at most `total`; past the end
-// (total + 1) once done has reached total.
-std::int64_t next_multiple(std::int64_t done, std::int64_t every, std::int64_t total) {
-  if (done >= total) return total + 1;
-  return std::min(total, (done / every + 1) * every);
-}
 // The scene a checkpoint was made from: its stored text (version 2), with a
 // warning if the file now says something else; a version 1 checkpoint has
 // only the path.
@@ -74,167 +69,141 @@ SceneSpec resumed_scene(const CheckpointHeader& h) {
 
 } // namespace
 
-nlohmann::json run_scene(const RunOptions& options) {
-  RunOptions o = options;
+namespace {
+
+// What a run holds while it steps (run_scene).
+struct Run {
+  RunOptions o;
   std::optional<CheckpointHeader> resume;
-  if (!o.resume.empty()) {
-    resume = read_checkpoint_header(o.resume);
-    o.scene = resume->scene;
-    o.sets = resume->sets;
-    o.out = o.resume;
-    if (o.steps == 0) o.steps = resume->total_steps;
-  }
-  if (o.threads > 0) omp_set_num_threads(o.threads);
-  // Left to choose (no --threads, no OMP_NUM_THREADS), the run uses the
-  // cores other processes leave idle, re-read every second (core/CoreShare).
-  const int cores = omp_get_max_threads();
-  std::optional<CoreShare> share;
-  if (o.threads == 0 && !std::getenv("OMP_NUM_THREADS")) share.emplace(cores);
-  int fewest_threads = cores;
-  const SceneSpec spec = resume ? resumed_scene(*resume) : load_scene(o.scene, o.sets);
-  BuiltScene built = build(spec);
-  Simulation& sim = *built.sim;
-  const std::int64_t total = o.steps > 0 ? o.steps : built.derived.steps;
-  if (!o.out.empty()) std::filesystem::create_directories(o.out);
-  const auto steps_of = [&](double s) { return steps_in(s, sim.dt()); };
-
-  if (!o.out.empty() && spec.frames_every_s > 0)
-    check_frames_fit(spec, total - sim.step_count(), steps_of(spec.frames_every_s), o.out);
-
+  SceneSpec spec;
+  BuiltScene built;
   SeriesStore series;
-  auto observers = make_observers(spec, sim, series);
-  // The HDF5 writer goes last, so it writes the rows the others just appended.
-  RunWriter* writer = nullptr;
-  if (!o.out.empty()) {
-    RunWriterParams wp;
-    wp.dir = o.out;
-    wp.frame_every_steps = spec.frames_every_s > 0 ? steps_of(spec.frames_every_s) : 0;
-    wp.flush_every_steps = steps_of(spec.flush_every_s);
-    wp.scene_text = spec.text;
-    wp.resolved_json = json_text(scene_info(spec, built));
-    if (spec.observe.fields) wp.fields = field_params(spec, sim);
-    if (o.on_frame && o.render_every > 0)
-      wp.on_frame = [&o](const FrameView& f, std::size_t index) {
-        if (index % static_cast<std::size_t>(o.render_every) == 0) o.on_frame(f, index);
-      };
-    auto w = std::make_unique<RunWriter>(wp, series, resume.has_value());
-    writer = w.get();
-    observers.push_back(std::move(w));
+  std::vector<std::unique_ptr<Observer>> observers;
+  RunWriter* writer = nullptr; // the last observer, with --out
+  std::int64_t total = 0, start_step = 0;
+
+  Simulation& sim() const { return *built.sim; }
+  std::int64_t steps_of(double s) const { return steps_in(s, sim().dt()); }
+  CheckpointHeader header() const {
+    return {std::filesystem::absolute(spec.file).string(), spec.text, o.sets, total,
+            sim().step_count()};
   }
-  if (resume) {
-    read_checkpoint(o.out, sim, series, observers);
-    if (sim.step_count() >= total)
+  void checkpoint() const {
+    if (writer) writer->sync(sim().step_count()); // every frame the checkpoint counts is in run.h5
+    write_checkpoint(o.out, header(), sim(), series, observers);
+  }
+};
+
+// The scene (from the checkpoint when resuming), built, with its observers;
+// the HDF5 writer goes last, so it writes the rows the others just appended.
+void open_run(Run& r) {
+  RunOptions& o = r.o;
+  if (!o.resume.empty()) {
+    r.resume = read_checkpoint_header(o.resume);
+    o.scene = r.resume->scene;
+    o.sets = r.resume->sets;
+    o.out = o.resume;
+    if (o.steps == 0) o.steps = r.resume->total_steps;
+  }
+  r.spec = r.resume ? resumed_scene(*r.resume) : load_scene(o.scene, o.sets);
+  r.built = build(r.spec);
+  r.total = o.steps > 0 ? o.steps : r.built.derived.steps;
+  r.observers = make_observers(r.spec, r.sim(), r.series);
+  if (o.out.empty()) return;
+  std::filesystem::create_directories(o.out);
+  if (r.spec.frames_every_s > 0)
+    check_frames_fit(r.spec, r.total - r.sim().step_count(), r.steps_of(r.spec.frames_every_s),
+                     o.out);
+  RunWriterParams wp;
+  wp.dir = o.out;
+  wp.frame_every_steps = r.spec.frames_every_s > 0 ? r.steps_of(r.spec.frames_every_s) : 0;
+  wp.flush_every_steps = r.steps_of(r.spec.flush_every_s);
+  wp.scene_text = r.spec.text;
+  wp.resolved_json = json_text(scene_info(r.spec, r.built));
+  if (r.spec.observe.fields) wp.fields = field_params(r.spec, r.sim());
+  if (o.on_frame && o.render_every > 0)
+    wp.on_frame = [&o](const FrameView& f, std::size_t index) {
+      if (index % static_cast<std::size_t>(o.render_every) == 0) o.on_frame(f, index);
+    };
+  auto w = std::make_unique<RunWriter>(wp, r.series, r.resume.has_value());
+  r.writer = w.get();
+  r.observers.push_back(std::move(w));
+}
+
+// Where the run starts: the checkpoint's state, or step 0 observed.
+void start_run(Run& r) {
+  if (r.resume) {
+    read_checkpoint(r.o.out, r.sim(), r.series, r.observers);
+    if (r.sim().step_count() >= r.total)
       throw InputError(fmt::format("--resume {}: the checkpoint is at step {}, the run's end is "
                                    "step {}: ask for more with --steps",
-                                   o.out, sim.step_count(), total));
+                                   r.o.out, r.sim().step_count(), r.total));
   } else {
-    for (auto& ob : observers)
-      ob->observe(sim);
+    for (auto& ob : r.observers)
+      ob->observe(r.sim());
   }
-  std::int64_t done = sim.step_count();
-  const std::int64_t start_step = done;
-  std::vector<std::int64_t> next_due;
-  for (auto& ob : observers)
-    next_due.push_back(next_multiple(done, ob->interval(), total));
-  // Checkpoints every checkpoint_every_s (default a tenth of the run) and at the end.
-  const std::int64_t checkpoint_every = spec.checkpoint_every_s > 0
-                                            ? steps_of(spec.checkpoint_every_s)
-                                            : std::max<std::int64_t>(1, total / 10);
-  std::int64_t next_checkpoint =
-      o.out.empty() ? total + 1 : next_multiple(done, checkpoint_every, total);
-  const CheckpointHeader header{std::filesystem::absolute(spec.file).string(), spec.text, o.sets,
-                                total, 0};
-  auto checkpoint = [&] {
-    CheckpointHeader h = header;
-    h.step = sim.step_count();
-    if (writer) writer->sync(h.step); // every frame the checkpoint counts is in run.h5
-    write_checkpoint(o.out, h, sim, series, observers);
-  };
-  // The last state found finite, kept to be written if a later one is not.
-  std::string last_good;
-  std::int64_t last_good_step = done;
-  // The copy holds the whole series store, so it grows with the run: it is
-  // refreshed at most every 5 s of wall time, and never sooner than 100 times
-  // what the last copy took, so it costs at most 1 % of the run. (With
-  // observations every 184 steps, a copy after every chunk took a third of a
-  // channel run; every 5 s, the paper's channel at t = 20 s, 41 MB, still
-  // spent 7 % of its time here: perf, session 20.)
-  auto last_kept = std::chrono::steady_clock::now();
-  std::chrono::duration<double> keep_gap{5.0};
-  auto keep_good = [&](bool force = false) {
-    if (o.out.empty()) return;
+  r.start_step = r.sim().step_count();
+}
+
+// The last state found finite, kept in memory to be written if a later one
+// is not. The copy holds the whole series store, so it grows with the run:
+// it is refreshed at most every 5 s of wall time, and never sooner than 100
+// times what the last copy took, so it costs at most 1 % of the run. (With
+// observations every 184 steps, a copy after every chunk took a third of a
+// channel run; every 5 s, the paper's channel at t = 20 s, 41 MB, still
+// spent 7 % of its time here: perf, session 20.)
+class GoodState {
+public:
+  explicit GoodState(const Run& r) : m_run(r), m_step(r.start_step) { keep(true); }
+  void keep(bool force = false) {
+    if (m_run.o.out.empty()) return;
     const auto now = std::chrono::steady_clock::now();
-    if (!force && now - last_kept < keep_gap) return;
-    CheckpointHeader h = header;
-    h.step = sim.step_count();
-    last_good = checkpoint_bytes(h, sim, series, observers);
-    last_good_step = h.step;
-    last_kept = std::chrono::steady_clock::now();
-    keep_gap = std::max(std::chrono::duration<double>(5.0),
-                        std::chrono::duration<double>(100.0 * (last_kept - now)));
-  };
-  keep_good(true);
-  // When a run must stop: writes the last good state and says where it is.
-  auto save_last_good = [&](const std::string& what) -> std::string {
-    if (last_good.empty()) return "no --out, so nothing was saved";
-    write_checkpoint_bytes(o.out, last_good);
-    return fmt::format("{} is in {}", what, checkpoint_path(o.out));
-  };
-
-  // The divergence guard, for scenes that only dissipate (EnergyGuard.hpp).
-  std::optional<EnergyGuard> guard;
-  if ((spec.time_step.allow_coarse_dt || spec.energy_guard) && sim.boundaries().empty())
-    guard.emplace(spec.contact.k_n, 1e-3);
-
-  Progress progress(total, sim.dt(), o.progress, start_step);
-  const auto start = std::chrono::steady_clock::now();
-  constexpr std::int64_t progress_chunk = 500;
-  while (done < total) {
-    std::int64_t until = std::min({total, done + progress_chunk, next_checkpoint});
-    for (auto d : next_due)
-      until = std::min(until, std::max(d, done + 1));
-    if (share) {
-      const int t = share->threads();
-      omp_set_num_threads(t);
-      fewest_threads = std::min(fewest_threads, t);
-    }
-    sim.step(until - done);
-    done = until;
-    if (const std::int64_t bad = sim.first_nonfinite(); bad >= 0) {
-      const ParticleStore& p = sim.particles();
-      const std::string saved = save_last_good("that state");
-      throw RunError(fmt::format(
-          "non-finite state at step {} (t = {:.6g} s): particle {} is at ({:.6g}, {:.6g}, {:.6g}) "
-          "m with velocity ({:.6g}, {:.6g}, {:.6g}) m/s; every grain was finite at step {} and {}",
-          done, sim.time(), p.id[bad], p.x[bad], p.y[bad], p.z[bad], p.vx[bad], p.vy[bad],
-          p.vz[bad], last_good_step, saved));
-    }
-    if (guard)
-      if (const auto rise = guard->check(sim)) {
-        throw RunError(*rise + "; " +
-                       save_last_good(fmt::format("the state of step {}", last_good_step)));
-      }
-    for (std::size_t k = 0; k < observers.size(); ++k)
-      if (done >= next_due[k]) {
-        observers[k]->observe(sim);
-        next_due[k] = next_multiple(done, observers[k]->interval(), total);
-      }
-    if (done >= next_checkpoint) {
-      if (done < total) checkpoint(); // the final one follows the writer's last frame
-      next_checkpoint = next_multiple(done, checkpoint_every, total);
-    }
-    keep_good();
-    progress.update(done);
+    if (!force && now - m_kept < m_gap) return;
+    m_bytes = checkpoint_bytes(m_run.header(), m_run.sim(), m_run.series, m_run.observers);
+    m_step = m_run.sim().step_count();
+    m_kept = std::chrono::steady_clock::now();
+    m_gap = std::max(std::chrono::duration<double>(5.0),
+                     std::chrono::duration<double>(100.0 * (m_kept - now)));
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  progress.finish(done);
-  if (writer) writer->finish(sim);
-  if (!o.out.empty()) checkpoint();
+  // When a run must stop: writes the last good state and says where it is.
+  std::string save(const std::string& what) const {
+    if (m_bytes.empty()) return "no --out, so nothing was saved";
+    write_checkpoint_bytes(m_run.o.out, m_bytes);
+    return fmt::format("{} is in {}", what, checkpoint_path(m_run.o.out));
+  }
+  std::int64_t step() const { return m_step; }
 
-  nlohmann::json observables = nlohmann::json::object();
+private:
+  const Run& m_run;
+  std::string m_bytes;
+  std::int64_t m_step;
+  std::chrono::steady_clock::time_point m_kept = std::chrono::steady_clock::now();
+  std::chrono::duration<double> m_gap{5.0};
+};
+
+// Stops the run on a non-finite state or, for scenes that only dissipate, a
+// rise in energy (EnergyGuard.hpp), after writing the last good state.
+void check_state(const Run& r, const GoodState& good, std::optional<EnergyGuard>& guard) {
+  const Simulation& sim = r.sim();
+  if (const std::int64_t bad = sim.first_nonfinite(); bad >= 0) {
+    const ParticleStore& p = sim.particles();
+    const std::string saved = good.save("that state");
+    throw RunError(fmt::format(
+        "non-finite state at step {} (t = {:.6g} s): particle {} is at ({:.6g}, {:.6g}, {:.6g}) "
+        "m with velocity ({:.6g}, {:.6g}, {:.6g}) m/s; every grain was finite at step {} and {}",
+        sim.step_count(), sim.time(), p.id[bad], p.x[bad], p.y[bad], p.z[bad], p.vx[bad], p.vy[bad],
+        p.vz[bad], good.step(), saved));
+  }
+  if (guard)
+    if (const auto rise = guard->check(sim))
+      throw RunError(*rise + "; " + good.save(fmt::format("the state of step {}", good.step())));
+}
+
+// summary.json's content, and summary.json and series.json written with --out.
+nlohmann::json finish_summary(const Run& r, double wall, int cores, int fewest_threads) {
+  const Simulation& sim = r.sim();
   Results results;
-  for (auto& ob : observers)
+  for (auto& ob : r.observers)
     ob->results(sim, results);
   // Hopper and outlet totals: inserted, removed, m_out_kg, insertion_shortfall.
   if (!sim.boundaries().empty()) {
@@ -242,39 +211,98 @@ nlohmann::json run_scene(const RunOptions& options) {
       results.push_back(c);
     results.emplace_back("present", static_cast<double>(sim.particles().count_free()));
   }
+  nlohmann::json observables = nlohmann::json::object();
   for (const auto& [k, v] : results)
     observables[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-
+  const std::int64_t done = sim.step_count();
   nlohmann::json j;
-  j["scene"] = spec.name;
-  j["scene_file"] = spec.file;
-  j["overrides"] = o.sets;
+  j["scene"] = r.spec.name;
+  j["scene_file"] = r.spec.file;
+  j["overrides"] = r.o.sets;
   j["particles"] = sim.particles().size();
   j["steps"] = done;
-  if (resume) j["resumed_from_step"] = start_step;
+  if (r.resume) j["resumed_from_step"] = r.start_step;
   j["dt_s"] = sim.dt();
-  j["t_c_s"] = built.derived.t_c;
+  j["t_c_s"] = r.built.derived.t_c;
   j["simulated_time_s"] = sim.time();
   j["wall_seconds"] = wall;
   j["particle_steps_per_second"] = wall > 0 ? static_cast<double>(sim.particles().size()) *
-                                                  static_cast<double>(done - start_step) / wall
+                                                  static_cast<double>(done - r.start_step) / wall
                                             : 0.0;
   j["threads"] = cores;
-  // Below `threads` when other processes kept cores busy (core/CoreShare).
-  j["threads_fewest"] = fewest_threads;
+  j["threads_fewest"] = fewest_threads; // below `threads` when other processes kept cores busy
   j["neighbor_rebuilds"] = sim.rebuild_count();
   j["contact_law"] = sim.contact().law_name();
   j["memory_bytes"] = sim.memory_bytes();
   j["state_sha256"] = sim.state_sha256();
   j["observables"] = observables;
-  if (!o.out.empty()) write_json_atomically(o.out + "/summary.json", j);
-  if (!o.out.empty() && !series.series().empty()) {
+  if (r.o.out.empty()) return j;
+  write_json_atomically(r.o.out + "/summary.json", j);
+  if (!r.series.series().empty()) {
     nlohmann::json sj;
-    for (const auto& [name, ser] : series.series())
+    for (const auto& [name, ser] : r.series.series())
       sj[name] = {{"t_s", ser.t}, {"value", ser.value}};
-    write_json_atomically(o.out + "/series.json", sj);
+    write_json_atomically(r.o.out + "/series.json", sj);
   }
   return j;
+}
+
+} // namespace
+
+nlohmann::json run_scene(const RunOptions& options) {
+  Run r;
+  r.o = options;
+  if (r.o.threads > 0) omp_set_num_threads(r.o.threads);
+  // Left to choose (no --threads, no OMP_NUM_THREADS), the run uses the
+  // cores other processes leave idle, re-read every second (core/CoreShare).
+  const int cores = omp_get_max_threads();
+  std::optional<CoreShare> share;
+  if (r.o.threads == 0 && !std::getenv("OMP_NUM_THREADS")) share.emplace(cores);
+  int fewest_threads = cores;
+  open_run(r);
+  start_run(r);
+  const Simulation& sim = r.sim();
+  GoodState good(r);
+  std::optional<EnergyGuard> guard;
+  if ((r.spec.time_step.allow_coarse_dt || r.spec.energy_guard) && sim.boundaries().empty())
+    guard.emplace(r.spec.contact.k_n, 1e-3);
+  Progress progress(r.total, sim.dt(), r.o.progress, r.start_step);
+  const auto start = std::chrono::steady_clock::now();
+
+  // The run's triggers (app/RunLoop.hpp), at each stop in this order: the
+  // state's checks, the observers, the checkpoint, the good state kept and
+  // the progress line (which stops the loop every 500 steps at least).
+  RunLoop loop(r.sim(), r.total);
+  loop.before_each_stretch([&](std::int64_t) {
+    if (!share) return;
+    const int t = share->threads();
+    omp_set_num_threads(t);
+    fewest_threads = std::min(fewest_threads, t);
+  });
+  loop.at_each_stop([&] { check_state(r, good, guard); });
+  loop.observe(r.observers);
+  // Every checkpoint_every_s (default a tenth of the run); the final one, at
+  // the end, follows the writer's last frame.
+  const std::int64_t checkpoint_every = r.spec.checkpoint_every_s > 0
+                                            ? r.steps_of(r.spec.checkpoint_every_s)
+                                            : std::max<std::int64_t>(1, r.total / 10);
+  if (!r.o.out.empty())
+    loop.every(checkpoint_every, [&] {
+      if (sim.step_count() < r.total) r.checkpoint();
+    });
+  loop.every(500, [] {});
+  loop.at_each_stop([&] {
+    good.keep();
+    progress.update(sim.step_count());
+  });
+  loop.run_to(r.total);
+
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.finish(sim.step_count());
+  if (r.writer) r.writer->finish(sim);
+  if (!r.o.out.empty()) r.checkpoint();
+  return finish_summary(r, wall, cores, fewest_threads);
 }
 
 nlohmann::json scene_info(const std::string& scene, const std::vector<std::string>& sets) {

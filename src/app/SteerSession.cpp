@@ -57,11 +57,16 @@ void Session::build() {
   const Vec3 g = m_spec.gravity;
   m_tilt_deg = std::atan2(g.x(), -g.z()) * 180.0 / std::numbers::pi;
   m_observers = make_observers(m_spec, *m_built.sim, m_series);
-  m_next_due.clear();
-  for (auto& ob : m_observers) {
+  for (auto& ob : m_observers)
     ob->observe(*m_built.sim);
-    m_next_due.push_back(ob->interval());
-  }
+  // The same loop and triggers as `heapflow run` (app/RunLoop.hpp), with no
+  // last step; when the side wall stops, the hopper learns the new gap.
+  m_loop = std::make_unique<RunLoop>(*m_built.sim, RunLoop::open_ended);
+  m_loop->observe(m_observers);
+  m_loop->before_each_stretch([this](std::int64_t) { m_walls_were_moving = sim().walls_moving(); });
+  m_loop->at_each_stop([this] {
+    if (m_walls_were_moving && !sim().walls_moving()) update_hopper(); // the gap is open to W now
+  });
   m_growth = GrowthResult{};
   m_pending_steps = 0;
 }
@@ -142,21 +147,7 @@ const char* Session::heap_area_name() const {
 }
 
 void Session::step_with_observers(std::int64_t steps) {
-  Simulation& s = *m_built.sim;
-  const std::int64_t end = s.step_count() + steps;
-  while (s.step_count() < end) {
-    std::int64_t until = end;
-    for (auto d : m_next_due)
-      until = std::min(until, std::max(d, s.step_count() + 1));
-    const bool walls_were_moving = s.walls_moving();
-    s.step(until - s.step_count());
-    for (std::size_t k = 0; k < m_observers.size(); ++k)
-      if (s.step_count() >= m_next_due[k]) {
-        m_observers[k]->observe(s);
-        m_next_due[k] = s.step_count() + m_observers[k]->interval();
-      }
-    if (walls_were_moving && !s.walls_moving()) update_hopper(); // the gap is open to W now
-  }
+  m_loop->run_to(sim().step_count() + steps);
 }
 
 void Session::advance() {

@@ -4,6 +4,7 @@
 // and Session::apply is the one place that turns it into changes of the
 // simulation. No ImGui here, and no physics in ui/.
 #include "analysis/GrowthFit.hpp"
+#include "app/RunLoop.hpp"
 #include "observe/Observer.hpp"
 #include "observe/SeriesStore.hpp"
 #include "scene/Build.hpp"
@@ -103,7 +104,8 @@ private:
   BuiltScene m_built;
   SeriesStore m_series;
   std::vector<std::unique_ptr<Observer>> m_observers;
-  std::vector<std::int64_t> m_next_due;
+  std::unique_ptr<RunLoop> m_loop; // steps the scene, with m_observers as triggers
+  bool m_walls_were_moving = false;
   Limits m_limits;
   std::size_t m_side_wall = 0; // index of side_yW
   bool m_running = false;
