@@ -149,10 +149,10 @@ void set_memory_limit(double bytes) {
   g_memory_limit = bytes;
 }
 
-BuiltScene build(const SceneSpec& s) {
-  check_memory(s);
-  SimulationSetup setup;
-  ParticleStore& store = setup.particles;
+namespace {
+
+// The scene's listed particles into the store.
+void add_listed_particles(const SceneSpec& s, ParticleStore& store) {
   for (std::size_t k = 0; k < s.particles.size(); ++k) {
     const ParticleSpec& q = s.particles[k];
     ParticleInit p;
@@ -165,18 +165,12 @@ BuiltScene build(const SceneSpec& s) {
     p.state = q.frozen ? ParticleState::frozen : ParticleState::free;
     store.add(p);
   }
-  Random rng(s.seed);
-  for (std::size_t k = 0; k < s.fills.size(); ++k)
-    add_fill(s, k, s.fills[k], rng, store);
-  add_rough_base(s, store);
-  const std::vector<Plane> walls = scene_walls(s);
-  check_inside_walls(s, walls, store);
-  const auto [r_hopper_min, r_hopper_max] = hopper_radius_range(s);
+}
 
-  DerivedQuantities d;
-  d.particles = store.size();
-  d.frozen = store.size() - store.count_free();
-  // Radii present now and those the hopper will insert.
+// The radii present now and those the hopper will insert [m]; returns the
+// mean radius the skin is sized by (the hopper's, or the grains' mean).
+double radius_range(const SceneSpec& s, const ParticleStore& store, DerivedQuantities& d) {
+  const auto [r_hopper_min, r_hopper_max] = hopper_radius_range(s);
   d.r_min = std::numeric_limits<double>::infinity();
   double r_sum = 0;
   for (double r : store.radius) {
@@ -188,9 +182,12 @@ BuiltScene build(const SceneSpec& s) {
     d.r_min = std::min(d.r_min, r_hopper_min);
     d.r_max = std::max(d.r_max, r_hopper_max);
   }
-  const double r_mean = s.hopper ? s.hopper->radius : r_sum / static_cast<double>(store.size());
+  return s.hopper ? s.hopper->radius : r_sum / static_cast<double>(store.size());
+}
 
-  // Contact parameters.
+// The contact law's SI parameters; e -> damping ratio by the normal law's
+// own conversion (contact/Restitution.hpp).
+ContactParameters contact_parameters(const SceneSpec& s, DerivedQuantities& d) {
   const ContactSpec& cs = s.contact;
   ContactParameters cp;
   cp.k_n = cs.k_n;
@@ -199,32 +196,36 @@ BuiltScene build(const SceneSpec& s) {
   cp.tangential_damping_ratio = cs.tangential_damping_ratio;
   cp.mu_r = cs.mu_rolling;
   cp.rolling_damping_ratio = cs.rolling_damping_ratio;
-  if (cs.choice.damping == DampingKind::restitution) {
-    const double e = *cs.restitution;
-    if (cs.choice.clip_normal) {
-      if (e < clipped_restitution_min())
-        throw InputError(fmt::format(
-            "{}: contact.restitution: {} is below {:.4f}, the lowest e the clipped law reaches "
-            "while underdamped",
-            s.file, e, clipped_restitution_min()));
-      cp.zeta = clipped_damping_ratio_from_restitution(e);
-    } else {
-      cp.zeta = damping_ratio_from_restitution(e);
-    }
-    d.zeta = cp.zeta;
-  } else {
+  if (cs.choice.damping != DampingKind::restitution) {
     cp.gamma_n = *cs.gamma_n;
     d.gamma_n = cp.gamma_n;
+    return cp;
   }
+  const double e = *cs.restitution;
+  if (cs.choice.clip_normal) {
+    if (e < clipped_restitution_min())
+      throw InputError(fmt::format(
+          "{}: contact.restitution: {} is below {:.4f}, the lowest e the clipped law reaches "
+          "while underdamped",
+          s.file, e, clipped_restitution_min()));
+    cp.zeta = clipped_damping_ratio_from_restitution(e);
+  } else {
+    cp.zeta = damping_ratio_from_restitution(e);
+  }
+  d.zeta = cp.zeta;
+  return cp;
+}
 
-  // Collision time of the stiffest contact: the smallest reduced mass, among
-  // the two lightest free grains and a light grain on a wall or frozen grain.
+// The reduced masses [kg] a contact can have at its stiffest: the two
+// lightest free grains (the hopper's lightest counting twice) and the
+// lightest on a wall or frozen grain.
+std::vector<double> stiffest_masses(const SceneSpec& s, const ParticleStore& store, bool walls,
+                                    DerivedQuantities& d) {
   std::vector<double> free_masses;
   for (std::size_t i = 0; i < store.size(); ++i)
     if (store.state[i] == ParticleState::free) free_masses.push_back(store.mass[i]);
   if (s.hopper) {
-    // The lightest grain the hopper can insert, twice (it may meet another).
-    const double r = r_hopper_min;
+    const double r = hopper_radius_range(s).first;
     const double rho_h =
         s.materials[material_index(s, s.hopper->material, s.hopper->where, "hopper.material")]
             .density;
@@ -238,7 +239,7 @@ BuiltScene build(const SceneSpec& s) {
     d.m_eff_pair_min = free_masses[0] * free_masses[1] / (free_masses[0] + free_masses[1]);
     candidates.push_back(d.m_eff_pair_min);
   }
-  if (!free_masses.empty() && (!walls.empty() || d.frozen > 0)) {
+  if (!free_masses.empty() && (walls || d.frozen > 0)) {
     d.m_eff_wall_min = free_masses[0];
     candidates.push_back(d.m_eff_wall_min);
   }
@@ -246,8 +247,15 @@ BuiltScene build(const SceneSpec& s) {
     throw InputError(fmt::format("{}: particles: the scene has no contact that can happen (it "
                                  "needs two free grains, or a free grain and a wall)",
                                  s.file));
+  return candidates;
+}
+
+// Collision time t_c [s] of the stiffest contact, and the time step from it.
+void collision_time_and_step(const SceneSpec& s, const ContactParameters& cp,
+                             const std::vector<double>& masses, DerivedQuantities& d) {
+  const ContactSpec& cs = s.contact;
   d.t_c = std::numeric_limits<double>::infinity();
-  for (double m : candidates) {
+  for (double m : masses) {
     const double c = normal_damping(cs.choice, cp, m);
     const double eta = c / (2.0 * m);
     if (eta * eta >= cs.k_n / m)
@@ -262,10 +270,13 @@ BuiltScene build(const SceneSpec& s) {
     }
   }
   d.dt = choose_time_step(d.t_c, s.time_step, s.file.c_str());
-  // Steps and skin, bounded before they size anything (docs/scene-format.md,
-  // "Limits"): a count past 1e12 steps is years on 2 cores and near the
-  // int64 conversion's edge; a skin over 4 largest diameters lists nearly
-  // every grain as every other's neighbour (skin = 0.5 m hung a bed).
+}
+
+// Steps and skin, bounded before they size anything (docs/scene-format.md,
+// "Limits"): a count past 1e12 steps is years on 2 cores and near the int64
+// conversion's edge; a skin over 4 largest diameters lists nearly every
+// grain as every other's neighbour (skin = 0.5 m hung a bed).
+void steps_and_skin(const SceneSpec& s, double r_mean, DerivedQuantities& d) {
   const double steps = s.steps > 0 ? double(s.steps) : std::ceil(s.duration / d.dt * (1 - 1e-12));
   if (!(steps <= double(kMaxSteps)))
     throw InputError(fmt::format("{}: time.duration: {:.4g} s is {:.3g} steps of {:.4g} s, at most "
@@ -277,40 +288,72 @@ BuiltScene build(const SceneSpec& s) {
     throw InputError(fmt::format("{}: neighbor.skin: {:.4g} m is more than 4 largest diameters "
                                  "({:.4g} m); use about 0.1 to 0.3 diameters",
                                  s.file, d.skin, 8.0 * d.r_max));
+}
 
-  setup.box.periodic_x = s.periodic_x;
-  setup.box.periodic_y = s.periodic_y;
-  setup.box.x_lo = s.x_lo;
-  setup.box.x_hi = s.x_hi;
-  setup.box.y_lo = s.y_lo;
-  setup.box.y_hi = s.y_hi;
+// The periodic box, each periodic length at least 3 cut-offs.
+PeriodicBox periodic_box(const SceneSpec& s, const DerivedQuantities& d) {
+  PeriodicBox box;
+  box.periodic_x = s.periodic_x;
+  box.periodic_y = s.periodic_y;
+  box.x_lo = s.x_lo;
+  box.x_hi = s.x_hi;
+  box.y_lo = s.y_lo;
+  box.y_hi = s.y_hi;
   const double cell = 2.0 * d.r_max + d.skin;
   for (int axis = 0; axis < 2; ++axis) {
     const bool on = axis == 0 ? s.periodic_x : s.periodic_y;
-    const double len = axis == 0 ? setup.box.length_x() : setup.box.length_y();
+    const double len = axis == 0 ? box.length_x() : box.length_y();
     if (on && len < 3.0 * cell)
       throw InputError(fmt::format(
           "{}: domain.periodic_{}: the periodic length {:.4g} m must be at least 3 cut-offs "
           "(3 x (2 R_max + skin) = {:.4g} m)",
           s.file, axis == 0 ? 'x' : 'y', len, 3.0 * cell));
   }
-  if (const auto& id = s.observe.speed_ratio;
-      id && (*id < 0 || *id >= static_cast<std::int64_t>(store.size())))
+  return box;
+}
+
+// The particles the observers name must exist.
+void check_observed_particles(const SceneSpec& s, const ParticleStore& store) {
+  const auto n = static_cast<std::int64_t>(store.size());
+  if (const auto& id = s.observe.speed_ratio; id && (*id < 0 || *id >= n))
     throw InputError(fmt::format("{}: observe.speed_ratio.particle: no particle {} (the scene "
                                  "has {})",
                                  s.file, *id, store.size()));
   if (s.observe.pair_collision) {
     const auto [a, b] = *s.observe.pair_collision;
-    const auto n = static_cast<std::int64_t>(store.size());
     if (a >= n || b >= n || a == b)
       throw InputError(fmt::format("{}: observe.pair_collision.particles: [{}, {}] must name two "
                                    "different particles below {}",
                                    s.file, a, b, n));
   }
-  if (s.observe.wall_collision &&
-      s.observe.wall_collision->first >= static_cast<std::int64_t>(store.size()))
+  if (s.observe.wall_collision && s.observe.wall_collision->first >= n)
     throw InputError(fmt::format("{}: observe.wall_collision.particle: no particle {}", s.file,
                                  s.observe.wall_collision->first));
+}
+
+} // namespace
+
+BuiltScene build(const SceneSpec& s) {
+  check_memory(s);
+  SimulationSetup setup;
+  ParticleStore& store = setup.particles;
+  add_listed_particles(s, store);
+  Random rng(s.seed);
+  for (std::size_t k = 0; k < s.fills.size(); ++k)
+    add_fill(s, k, s.fills[k], rng, store);
+  add_rough_base(s, store);
+  const std::vector<Plane> walls = scene_walls(s);
+  check_inside_walls(s, walls, store);
+
+  DerivedQuantities d;
+  d.particles = store.size();
+  d.frozen = store.size() - store.count_free();
+  const double r_mean = radius_range(s, store, d);
+  const ContactParameters cp = contact_parameters(s, d);
+  collision_time_and_step(s, cp, stiffest_masses(s, store, !walls.empty(), d), d);
+  steps_and_skin(s, r_mean, d);
+  setup.box = periodic_box(s, d);
+  check_observed_particles(s, store);
 
   setup.walls = walls;
   setup.boundaries = make_boundaries(s);
@@ -320,7 +363,7 @@ BuiltScene build(const SceneSpec& s) {
   setup.dt = d.dt;
   setup.skin = d.skin;
   setup.sort_every = s.sort_every;
-  setup.contact = make_contact_pass(cs.choice, cp, setup.box.any(), !walls.empty());
+  setup.contact = make_contact_pass(s.contact.choice, cp, setup.box.any(), !walls.empty());
   BuiltScene out;
   out.derived = d;
   out.sim = std::make_unique<Simulation>(std::move(setup));

@@ -225,15 +225,20 @@ Vec3 read_unit_normal(TomlReader& t, std::string_view key) {
   return unit_normal(n);
 }
 
+// An observer's period: exactly one of every_s [s] and every_steps.
+void read_period(TomlReader& t, double& every_s, std::int64_t& every_steps) {
+  if (t.has("every_s") == t.has("every_steps"))
+    t.fail("every_s", "give exactly one of every_s [s] and every_steps");
+  every_s = t.number_or("every_s", 0.0, Range::positive());
+  every_steps = t.integer_or("every_steps", 0, 1, INT64_MAX);
+}
+
 // [observe.fields]: the grid and kernel sizes bound the work per observation
 // (at most 1e5 columns of at most 1e5 nodes' spacing in z).
 FieldObserveSpec load_fields(TomlReader& fo, const SceneSpec& s) {
   if (!s.channel) fo.fail("every_s", "[observe.fields] needs a [channel]");
   FieldObserveSpec f;
-  if (fo.has("every_s") == fo.has("every_steps"))
-    fo.fail("every_s", "give exactly one of every_s [s] and every_steps");
-  f.every_s = fo.number_or("every_s", 0.0, Range::positive());
-  f.every_steps = fo.integer_or("every_steps", 0, 1, INT64_MAX);
+  read_period(fo, f.every_s, f.every_steps);
   const double L = s.channel->length;
   f.kernel_width = fo.number_or("kernel_width", 0.0, {0, L, true, false});
   f.dx = fo.number_or("dx", 0.0, {L * 1e-5, L, false, false});
@@ -257,23 +262,9 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
   return load_scene_text(buf.str(), path, overrides);
 }
 
-SceneSpec load_scene_text(const std::string& text, const std::string& path,
-                          const std::vector<std::string>& overrides) {
-  SceneSpec s;
-  s.file = path;
-  s.text = text;
-  toml::table root;
-  try {
-    root = toml::parse(s.text, path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(
-        fmt::format("{}:{}: TOML syntax: {}", path, e.source().begin.line, e.description()));
-  }
-  TomlReader::Origins origins;
-  for (const auto& o : overrides)
-    origins[apply_override(root, o)] = "--set " + o;
+namespace {
 
-  TomlReader top(root, "", path, &origins);
+void read_scene_table(TomlReader& top, SceneSpec& s, const std::string& path) {
   if (auto scene = top.table("scene")) {
     s.name = scene->string_or("name", "");
     s.seed = static_cast<std::uint64_t>(scene->integer_or("seed", 1, 0, INT64_MAX));
@@ -285,11 +276,9 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
     std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
     s.name = base.substr(0, base.find('.'));
   }
-  auto time = top.table("time");
-  if (!time) top.fail("time", "missing (required): [time] with duration or steps");
-  read_time(*time, s);
-  if (auto g = top.table("gravity")) read_gravity(*g, s);
+}
 
+void read_materials(TomlReader& top, SceneSpec& s) {
   auto materials = top.tables("materials");
   if (materials.empty()) top.fail("materials", "missing (required): at least one [[materials]]");
   for (auto& m : materials) {
@@ -302,10 +291,10 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
     m.finish();
     s.materials.push_back(spec);
   }
-  auto contact = top.table("contact");
-  if (!contact) top.fail("contact", "missing (required): [contact]");
-  read_contact(*contact, s);
+}
 
+// [neighbor] and [domain] (the periodic axes).
+void read_neighbor_and_domain(TomlReader& top, SceneSpec& s) {
   if (auto nb = top.table("neighbor")) {
     if (nb->has("skin")) s.skin = nb->number("skin", Range::positive());
     s.sort_every = static_cast<int>(nb->integer_or("sort_every", 20, 0, 1'000'000));
@@ -323,6 +312,10 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
     }
     d->finish();
   }
+}
+
+// [[walls]], [[particles]] and [[fill]].
+void read_walls_and_particles(TomlReader& top, SceneSpec& s) {
   for (auto& w : top.tables("walls")) {
     Plane p;
     p.name = w.string_or("name", fmt::format("wall{}", s.walls.size()));
@@ -361,76 +354,120 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
     f.finish();
     s.fills.push_back(q);
   }
-  read_channel(top, s);
-  if (s.particles.empty() && s.fills.empty() && !s.hopper)
-    top.fail("particles", "the scene has no particles: add [[particles]], [[fill]] or [hopper]");
+}
 
+void read_output(TomlReader& top, SceneSpec& s) {
   if (auto out = top.table("output")) {
     s.frames_every_s = out->number_or("frames_every_s", 0.0, Range::non_negative());
     s.flush_every_s = out->number_or("flush_every_s", 0.5, Range::positive());
     s.checkpoint_every_s = out->number_or("checkpoint_every_s", 0.0, Range::non_negative());
     out->finish();
   }
-  if (auto ob = top.table("observe")) {
-    if (auto pc = ob->table("pair_collision")) {
-      const auto v = pc->integers("particles", 2, 0, kMaxCount);
-      s.observe.pair_collision = {v[0], v[1]};
-      pc->finish();
-    }
-    if (auto wc = ob->table("wall_collision")) {
-      const std::int64_t id = wc->integer("particle", 0, kMaxCount);
-      const std::string wall = wc->string("wall");
-      std::size_t index = s.walls.size();
-      for (std::size_t k = 0; k < s.walls.size(); ++k)
-        if (s.walls[k].name == wall) index = k;
-      if (index == s.walls.size()) wc->fail("wall", fmt::format("no wall named \"{}\"", wall));
-      s.observe.wall_collision = {id, index};
-      wc->finish();
-    }
-    if (auto sr = ob->table("speed_ratio")) {
-      s.observe.speed_ratio = sr->integer("particle", 0, kMaxCount);
-      sr->finish();
-    }
-    if (auto hp = ob->table("heap")) {
-      if (!s.channel) hp->fail("every_s", "[observe.heap] needs a [channel]");
-      HeapObserveSpec h;
-      if (hp->has("every_s") == hp->has("every_steps"))
-        hp->fail("every_s", "give exactly one of every_s [s] and every_steps");
-      h.every_s = hp->number_or("every_s", 0.0, Range::positive());
-      h.every_steps = hp->integer_or("every_steps", 0, 1, INT64_MAX);
-      h.static_speed = hp->number_or("static_speed", 0.1, Range::positive());
-      h.static_samples = static_cast<int>(hp->integer_or("static_samples", 1, 1, 1000));
-      h.release_speed = hp->number_or("release_speed", h.static_speed, Range::positive());
-      if (h.release_speed < h.static_speed)
-        hp->fail("release_speed",
-                 "must be at least static_speed (" + std::to_string(h.static_speed) + ")");
-      h.packing_fraction = hp->number_or("packing_fraction", 0.6, {0, 0.75, true, false});
-      h.bin_width = hp->number_or("bin_width", 0.0, Range::positive());
-      h.slice = hp->number_or("slice", 0.0, Range::positive());
-      h.flow_fraction = hp->number_or("flow_fraction", 0.1, {0, 1, true, true});
-      h.fit_x_min = hp->number_or("fit_x_min", 0.1 * s.channel->length, Range::non_negative());
-      h.fit_x_max = hp->number_or("fit_x_max", 0.9 * s.channel->length, Range::positive());
-      if (!(h.fit_x_max > h.fit_x_min)) hp->fail("fit_x_max", "must be above fit_x_min");
-      h.profile_height = hp->number_or("profile_height", 0.0, Range::positive());
-      check_heap_bins(*hp, h, s);
-      hp->finish();
-      s.observe.heap = h;
-    }
-    if (auto fo = ob->table("fields")) s.observe.fields = load_fields(*fo, s);
-    if (auto of = ob->table("outflow")) {
-      if (!s.outlet_x) of->fail("every_s", "[observe.outflow] needs an [outlet]");
-      if (of->has("every_s") == of->has("every_steps"))
-        of->fail("every_s", "give exactly one of every_s [s] and every_steps");
-      s.observe.outflow_every_s = of->number_or("every_s", 0.0, Range::positive());
-      s.observe.outflow_every_steps = of->integer_or("every_steps", 0, 1, INT64_MAX);
-      of->finish();
-    }
-    if (auto st = ob->table("settle")) {
-      s.observe.settle_box = {st->vec3("box_min"), st->vec3("box_max")};
-      st->finish();
-    }
-    ob->finish();
+}
+
+// [observe.heap]: the static grains, A_t, phi_t, h and their bins.
+HeapObserveSpec read_heap_observe(TomlReader& hp, const SceneSpec& s) {
+  if (!s.channel) hp.fail("every_s", "[observe.heap] needs a [channel]");
+  HeapObserveSpec h;
+  read_period(hp, h.every_s, h.every_steps);
+  h.static_speed = hp.number_or("static_speed", 0.1, Range::positive());
+  h.static_samples = static_cast<int>(hp.integer_or("static_samples", 1, 1, 1000));
+  h.release_speed = hp.number_or("release_speed", h.static_speed, Range::positive());
+  if (h.release_speed < h.static_speed)
+    hp.fail("release_speed",
+            "must be at least static_speed (" + std::to_string(h.static_speed) + ")");
+  h.packing_fraction = hp.number_or("packing_fraction", 0.6, {0, 0.75, true, false});
+  h.bin_width = hp.number_or("bin_width", 0.0, Range::positive());
+  h.slice = hp.number_or("slice", 0.0, Range::positive());
+  h.flow_fraction = hp.number_or("flow_fraction", 0.1, {0, 1, true, true});
+  h.fit_x_min = hp.number_or("fit_x_min", 0.1 * s.channel->length, Range::non_negative());
+  h.fit_x_max = hp.number_or("fit_x_max", 0.9 * s.channel->length, Range::positive());
+  if (!(h.fit_x_max > h.fit_x_min)) hp.fail("fit_x_max", "must be above fit_x_min");
+  h.profile_height = hp.number_or("profile_height", 0.0, Range::positive());
+  check_heap_bins(hp, h, s);
+  hp.finish();
+  return h;
+}
+
+// [observe.pair_collision], [observe.wall_collision], [observe.speed_ratio].
+void read_particle_observers(TomlReader& ob, SceneSpec& s) {
+  if (auto pc = ob.table("pair_collision")) {
+    const auto v = pc->integers("particles", 2, 0, kMaxCount);
+    s.observe.pair_collision = {v[0], v[1]};
+    pc->finish();
   }
+  if (auto wc = ob.table("wall_collision")) {
+    const std::int64_t id = wc->integer("particle", 0, kMaxCount);
+    const std::string wall = wc->string("wall");
+    std::size_t index = s.walls.size();
+    for (std::size_t k = 0; k < s.walls.size(); ++k)
+      if (s.walls[k].name == wall) index = k;
+    if (index == s.walls.size()) wc->fail("wall", fmt::format("no wall named \"{}\"", wall));
+    s.observe.wall_collision = {id, index};
+    wc->finish();
+  }
+  if (auto sr = ob.table("speed_ratio")) {
+    s.observe.speed_ratio = sr->integer("particle", 0, kMaxCount);
+    sr->finish();
+  }
+}
+
+void read_observe(TomlReader& top, SceneSpec& s) {
+  auto ob = top.table("observe");
+  if (!ob) return;
+  read_particle_observers(*ob, s);
+  if (auto hp = ob->table("heap")) s.observe.heap = read_heap_observe(*hp, s);
+  if (auto fo = ob->table("fields")) s.observe.fields = load_fields(*fo, s);
+  if (auto of = ob->table("outflow")) {
+    if (!s.outlet_x) of->fail("every_s", "[observe.outflow] needs an [outlet]");
+    double every_s = 0;
+    read_period(*of, every_s, s.observe.outflow_every_steps);
+    s.observe.outflow_every_s = every_s;
+    of->finish();
+  }
+  if (auto st = ob->table("settle")) {
+    s.observe.settle_box = {st->vec3("box_min"), st->vec3("box_max")};
+    st->finish();
+  }
+  ob->finish();
+}
+
+} // namespace
+
+SceneSpec load_scene_text(const std::string& text, const std::string& path,
+                          const std::vector<std::string>& overrides) {
+  SceneSpec s;
+  s.file = path;
+  s.text = text;
+  toml::table root;
+  try {
+    root = toml::parse(s.text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(
+        fmt::format("{}:{}: TOML syntax: {}", path, e.source().begin.line, e.description()));
+  }
+  TomlReader::Origins origins;
+  for (const auto& o : overrides)
+    origins[apply_override(root, o)] = "--set " + o;
+
+  // The tables in this order, so that the first error a scene has is the one reported.
+  TomlReader top(root, "", path, &origins);
+  read_scene_table(top, s, path);
+  auto time = top.table("time");
+  if (!time) top.fail("time", "missing (required): [time] with duration or steps");
+  read_time(*time, s);
+  if (auto g = top.table("gravity")) read_gravity(*g, s);
+  read_materials(top, s);
+  auto contact = top.table("contact");
+  if (!contact) top.fail("contact", "missing (required): [contact]");
+  read_contact(*contact, s);
+  read_neighbor_and_domain(top, s);
+  read_walls_and_particles(top, s);
+  read_channel(top, s);
+  if (s.particles.empty() && s.fills.empty() && !s.hopper)
+    top.fail("particles", "the scene has no particles: add [[particles]], [[fill]] or [hopper]");
+  read_output(top, s);
+  read_observe(top, s);
   top.finish();
   return s;
 }
