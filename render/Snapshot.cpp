@@ -28,6 +28,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -221,50 +222,56 @@ std::vector<std::size_t> visible_from_front(const FrameView& f) {
   return keep;
 }
 
-std::size_t draw_snapshot(Canvas& canvas, const SceneGeometry& geometry, const FrameView& frame,
-                          const SnapshotStyle& style) {
-  if (style.view != "side" && style.view != "perspective")
-    throw std::invalid_argument("unknown view '" + style.view + "' (allowed: side, perspective)");
-  vtkRenderer* renderer = canvas.fresh_renderer();
-  const auto transform = lab_transform(geometry, style.lab_frame);
-  const Box box = scene_box(geometry, frame);
+namespace {
 
-  const bool side = style.view == "side";
+// The grains drawn: in the side view with cull_hidden, those near the front
+// (when y is the line of sight in the lab frame too), else all.
+std::vector<std::size_t> shown_grains(const SceneGeometry& geometry, const FrameView& frame,
+                                      const SnapshotStyle& style) {
   const bool gravity_in_xz = std::abs(geometry.gravity[1]) < 1e-12;
-  std::vector<std::size_t> shown;
-  if (side && style.cull_hidden && (gravity_in_xz || !style.lab_frame)) {
-    shown = visible_from_front(frame);
-  } else {
-    shown.resize(frame.size());
-    for (std::size_t i = 0; i < frame.size(); ++i)
-      shown[i] = i;
-  }
-  std::vector<std::size_t> free_grains, frozen_grains;
-  for (std::size_t i : shown)
-    (style.frozen_grey && frame.state[i] == 1 ? frozen_grains : free_grains).push_back(i);
+  if (style.view == "side" && style.cull_hidden && (gravity_in_xz || !style.lab_frame))
+    return visible_from_front(frame);
+  std::vector<std::size_t> shown(frame.size());
+  for (std::size_t i = 0; i < frame.size(); ++i)
+    shown[i] = i;
+  return shown;
+}
 
-  const std::vector<double> values = frame.field(style.field);
+// The colour range: the style's, or 0 (or the least value, if negative) to the largest.
+std::pair<double, double> color_range(const std::vector<double>& values,
+                                      const std::vector<std::size_t>& free_grains,
+                                      const SnapshotStyle& style) {
+  if (style.range) return *style.range;
   double lo = 0, hi = 0;
-  if (style.range) {
-    std::tie(lo, hi) = *style.range;
-  } else if (!free_grains.empty()) {
+  if (!free_grains.empty()) {
     lo = std::min(0.0, values[free_grains[0]]);
     for (std::size_t i : free_grains) {
       lo = std::min(lo, values[i]);
       hi = std::max(hi, values[i]);
     }
   }
-  const auto lut = make_color_map(style.color_map, lo, hi);
+  return {lo, hi};
+}
 
-  auto add = [&](vtkSmartPointer<vtkActor> a) {
-    if (!a) return;
-    a->SetUserTransform(transform);
-    renderer->AddActor(a);
-  };
-  if (!free_grains.empty()) add(grain_actor(frame, free_grains, &values, lut));
-  if (!frozen_grains.empty()) add(grain_actor(frame, frozen_grains, nullptr, nullptr));
+// The box's 8 corners through the lab transform: its bounds in the lab frame.
+std::array<double, 6> lab_bounds(const Box& box, vtkTransform* transform) {
+  const double bounds[6] = {box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]};
+  std::array<double, 6> tb{1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (int corner = 0; corner < 8; ++corner) {
+    double p[3] = {bounds[(corner & 1) ? 1 : 0], bounds[(corner & 2) ? 3 : 2],
+                   bounds[(corner & 4) ? 5 : 4]};
+    double q[3];
+    transform->TransformPoint(p, q);
+    for (int k = 0; k < 3; ++k) {
+      tb[std::size_t(2 * k)] = std::min(tb[std::size_t(2 * k)], q[k]);
+      tb[std::size_t(2 * k + 1)] = std::max(tb[std::size_t(2 * k + 1)], q[k]);
+    }
+  }
+  return tb;
+}
 
-  // Camera, in the lab frame: along +y for the side view, oblique otherwise.
+// Camera, in the lab frame: along +y for the side view, oblique otherwise.
+vtkCamera* aim_camera(vtkRenderer* renderer, vtkTransform* transform, const Box& box, bool side) {
   double c[3] = {0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1]),
                  0.5 * (box.lo[2] + box.hi[2])};
   double cl[3];
@@ -278,6 +285,81 @@ std::size_t draw_snapshot(Canvas& canvas, const SceneGeometry& geometry, const F
     cam->SetPosition(cl[0] - 0.55, cl[1] - 1.1, cl[2] + 0.75);
   }
   cam->SetViewUp(0, 0, 1);
+  return cam;
+}
+
+// The box fills the image: its x-z projection, leaving room for the
+// annotations, in the side view; a zoom in perspective.
+void fit_camera(Canvas& canvas, vtkRenderer* renderer, vtkCamera* cam, std::array<double, 6> tb,
+                bool side) {
+  renderer->ResetCamera(tb.data());
+  if (side) {
+    const double aspect = double(canvas.width()) / canvas.height();
+    const double half_h = 0.5 * (tb[5] - tb[4]), half_w = 0.5 * (tb[1] - tb[0]);
+    cam->SetParallelScale(1.12 * std::max(half_h, half_w / aspect));
+  } else {
+    cam->Zoom(1.25);
+  }
+  renderer->ResetCameraClippingRange(tb.data());
+}
+
+// The time, top left, and the colour bar, bottom right.
+void annotate(Canvas& canvas, vtkRenderer* renderer, double time, const std::string& field,
+              vtkScalarsToColors* lut) {
+  vtkNew<vtkTextActor> text;
+  text->SetInput(fmt::format("t = {:.3f} s", time).c_str());
+  text->GetTextProperty()->SetFontSize(std::max(10, canvas.height() / 28));
+  text->GetTextProperty()->SetColor(0, 0, 0);
+  text->SetDisplayPosition(canvas.width() / 60, canvas.height() - canvas.height() / 14);
+  renderer->AddActor2D(text);
+  if (!lut) return;
+  vtkNew<vtkScalarBarActor> bar;
+  bar->SetLookupTable(lut);
+  bar->SetTitle(field_label(field).c_str());
+  bar->SetOrientationToHorizontal();
+  bar->SetNumberOfLabels(5);
+  bar->SetPosition(0.62, 0.02);
+  bar->SetWidth(0.35);
+  bar->SetHeight(0.11);
+  bar->UnconstrainedFontSizeOn();
+  for (auto* p : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+    p->SetColor(0, 0, 0);
+    p->SetFontSize(std::max(9, canvas.height() / 36));
+    p->ShadowOff();
+    p->BoldOff();
+    p->ItalicOff();
+  }
+  bar->SetLabelFormat("%.3g");
+  renderer->AddActor2D(bar);
+}
+
+} // namespace
+
+std::size_t draw_snapshot(Canvas& canvas, const SceneGeometry& geometry, const FrameView& frame,
+                          const SnapshotStyle& style) {
+  if (style.view != "side" && style.view != "perspective")
+    throw std::invalid_argument("unknown view '" + style.view + "' (allowed: side, perspective)");
+  vtkRenderer* renderer = canvas.fresh_renderer();
+  const auto transform = lab_transform(geometry, style.lab_frame);
+  const Box box = scene_box(geometry, frame);
+  const bool side = style.view == "side";
+  const std::vector<std::size_t> shown = shown_grains(geometry, frame, style);
+  std::vector<std::size_t> free_grains, frozen_grains;
+  for (std::size_t i : shown)
+    (style.frozen_grey && frame.state[i] == 1 ? frozen_grains : free_grains).push_back(i);
+
+  const std::vector<double> values = frame.field(style.field);
+  const auto [lo, hi] = color_range(values, free_grains, style);
+  const auto lut = make_color_map(style.color_map, lo, hi);
+  auto add = [&](vtkSmartPointer<vtkActor> a) {
+    if (!a) return;
+    a->SetUserTransform(transform);
+    renderer->AddActor(a);
+  };
+  if (!free_grains.empty()) add(grain_actor(frame, free_grains, &values, lut));
+  if (!frozen_grains.empty()) add(grain_actor(frame, frozen_grains, nullptr, nullptr));
+
+  vtkCamera* cam = aim_camera(renderer, transform, box, side);
   // Walls: a filled face only behind the grains (camera on the domain side
   // of it, seen face on), an outline for every wall.
   double pos[3];
@@ -291,58 +373,9 @@ std::size_t draw_snapshot(Canvas& canvas, const SceneGeometry& geometry, const F
     if (side_of > 0) add(wall_actor(w, box, true));
     add(wall_actor(w, box, false));
   }
-  double bounds[6] = {box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]};
-  // Bounds of the transformed box: transform its 8 corners.
-  double tb[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
-  for (int corner = 0; corner < 8; ++corner) {
-    double p[3] = {bounds[(corner & 1) ? 1 : 0], bounds[(corner & 2) ? 3 : 2],
-                   bounds[(corner & 4) ? 5 : 4]};
-    double q[3];
-    transform->TransformPoint(p, q);
-    for (int k = 0; k < 3; ++k) {
-      tb[2 * k] = std::min(tb[2 * k], q[k]);
-      tb[2 * k + 1] = std::max(tb[2 * k + 1], q[k]);
-    }
-  }
-  renderer->ResetCamera(tb);
-  if (side) {
-    // Fit the box's x-z projection to the image, leaving room for the annotations.
-    const double aspect = double(canvas.width()) / canvas.height();
-    const double half_h = 0.5 * (tb[5] - tb[4]), half_w = 0.5 * (tb[1] - tb[0]);
-    cam->SetParallelScale(1.12 * std::max(half_h, half_w / aspect));
-  } else {
-    cam->Zoom(1.25);
-  }
-  renderer->ResetCameraClippingRange(tb);
-
-  if (style.annotate) {
-    vtkNew<vtkTextActor> time;
-    time->SetInput(fmt::format("t = {:.3f} s", frame.time).c_str());
-    time->GetTextProperty()->SetFontSize(std::max(10, canvas.height() / 28));
-    time->GetTextProperty()->SetColor(0, 0, 0);
-    time->SetDisplayPosition(canvas.width() / 60, canvas.height() - canvas.height() / 14);
-    renderer->AddActor2D(time);
-    if (!free_grains.empty()) {
-      vtkNew<vtkScalarBarActor> bar;
-      bar->SetLookupTable(lut);
-      bar->SetTitle(field_label(style.field).c_str());
-      bar->SetOrientationToHorizontal();
-      bar->SetNumberOfLabels(5);
-      bar->SetPosition(0.62, 0.02);
-      bar->SetWidth(0.35);
-      bar->SetHeight(0.11);
-      bar->UnconstrainedFontSizeOn();
-      for (auto* p : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
-        p->SetColor(0, 0, 0);
-        p->SetFontSize(std::max(9, canvas.height() / 36));
-        p->ShadowOff();
-        p->BoldOff();
-        p->ItalicOff();
-      }
-      bar->SetLabelFormat("%.3g");
-      renderer->AddActor2D(bar);
-    }
-  }
+  fit_camera(canvas, renderer, cam, lab_bounds(box, transform), side);
+  if (style.annotate)
+    annotate(canvas, renderer, frame.time, style.field, free_grains.empty() ? nullptr : lut.Get());
   return shown.size();
 }
 

@@ -42,7 +42,8 @@ double cell_speed(const Spectrum& s, const SpaceTimeDiagram& d, std::size_t i, s
 // `n` receives the number of rows used.
 double line_mean(const std::vector<double>& g, const std::vector<char>& valid,
                  const SpaceTimeDiagram& d, double u, double v, std::size_t& n) {
-  const double t_mid = 0.5 * double(d.nt - 1) * d.dt;
+  const double span_t = double(d.nt - 1) * d.dt; // [s]
+  const double t_mid = 0.5 * span_t;
   double sum = 0;
   n = 0;
   for (std::size_t k = 0; k < d.nt; ++k) {
@@ -58,34 +59,131 @@ double line_mean(const std::vector<double>& g, const std::vector<char>& valid,
   return n ? sum / double(n) : 0.0;
 }
 
+// The Hough scan at the guide's speed v0: the mean of g along the line of
+// offset u, for u over the diagram in steps of d.dx / 4. Lines shorter than
+// half the longest are left out (-inf): their mean is noisy.
+struct HoughScan {
+  std::vector<double> u, mean;
+  std::size_t min_rows = 0;
+  double du = 0;
+};
+HoughScan hough_scan(const std::vector<double>& g, const std::vector<char>& valid,
+                     const SpaceTimeDiagram& d, double v0) {
+  const double span_t = double(d.nt - 1) * d.dt; // [s]
+  const double span_x = double(d.nx - 1) * d.dx; // [m]
+  HoughScan h;
+  h.du = 0.25 * d.dx;
+  const double u_lo = -0.5 * std::abs(v0) * span_t, u_hi = span_x + 0.5 * std::abs(v0) * span_t;
+  std::vector<std::size_t> rows;
+  for (double u = u_lo; u <= u_hi; u += h.du) {
+    std::size_t n = 0;
+    h.mean.push_back(line_mean(g, valid, d, u, v0, n));
+    h.u.push_back(u);
+    rows.push_back(n);
+  }
+  h.min_rows = std::max<std::size_t>(8, *std::max_element(rows.begin(), rows.end()) / 2);
+  for (std::size_t q = 0; q < h.mean.size(); ++q)
+    if (rows[q] < h.min_rows) h.mean[q] = -std::numeric_limits<double>::infinity();
+  return h;
+}
+
+// The Hough line of a ridge refined over (u, v) on 17 x 17 grids that shrink
+// by 4 three times, starting from (u, v) with mean `best`.
+void refine_line(const std::vector<double>& g, const std::vector<char>& valid,
+                 const SpaceTimeDiagram& d, int sign, std::size_t min_rows, double best, double& u,
+                 double& v) {
+  double half_u = 2 * d.dx, half_v = 0.25 * std::abs(v);
+  for (int round = 0; round < 4; ++round) {
+    const double u_c = u, v_c = v;
+    for (int a = -8; a <= 8; ++a)
+      for (int b = -8; b <= 8; ++b) {
+        const double uu = u_c + half_u * a / 8.0, vv = v_c + half_v * b / 8.0;
+        if (vv * sign <= 0) continue;
+        std::size_t n = 0;
+        const double s = line_mean(g, valid, d, uu, vv, n);
+        if (n >= min_rows && s > best) {
+          best = s;
+          u = uu;
+          v = vv;
+        }
+      }
+    half_u /= 4;
+    half_v /= 4;
+  }
+}
+
+// g at column b of row k averaged over 61 rows along the direction v: the
+// family is constant along it and keeps its crest, row noise averages out.
+double along_line(const std::vector<double>& g, const std::vector<char>& valid,
+                  const SpaceTimeDiagram& d, double v, std::size_t k, long b) {
+  double sum_g = 0;
+  int n_g = 0;
+  for (long j = -30; j <= 30; ++j) {
+    const long kk = long(k) + j;
+    const double xb = double(b) + v * double(j) * d.dt / d.dx;
+    if (kk < 0 || kk >= long(d.nt) || xb < 0 || xb > double(d.nx - 1)) continue;
+    const auto b0 = std::min(std::size_t(xb), d.nx - 2);
+    const double f = xb - double(b0);
+    const std::size_t c = std::size_t(kk) * d.nx + b0;
+    if (!valid[c] || !valid[c + 1]) continue;
+    sum_g += (1 - f) * g[c] + f * g[c + 1];
+    ++n_g;
+  }
+  return n_g ? sum_g / n_g : -std::numeric_limits<double>::infinity();
+}
+
+// Least-squares line through the ridge's crest in each row: the largest g
+// within `band` of the line (u at mid-time, slope v), refined by a
+// parabola; twice, the band re-centred on the new line. Returns the rows
+// the last fit used.
+std::size_t crest_line(const std::vector<double>& g, const std::vector<char>& valid,
+                       const SpaceTimeDiagram& d, double band, std::size_t min_rows, double& u,
+                       double& v) {
+  const double span_t = double(d.nt - 1) * d.dt; // [s]
+  const double t_mid = 0.5 * span_t;
+  std::size_t rows = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<double> ts, xs;
+    for (std::size_t k = 0; k < d.nt; ++k) {
+      const double t = double(k) * d.dt, xc = u + v * (t - t_mid);
+      const long b_lo = std::max(1L, long(std::ceil((xc - band) / d.dx)));
+      const long b_hi = std::min(long(d.nx) - 2, long(std::floor((xc + band) / d.dx)));
+      if (b_hi - b_lo < 2) continue;
+      std::vector<double> row(std::size_t(b_hi - b_lo + 1));
+      for (long b = b_lo; b <= b_hi; ++b)
+        row[std::size_t(b - b_lo)] = valid[k * d.nx + std::size_t(b)]
+                                         ? along_line(g, valid, d, v, k, b)
+                                         : -std::numeric_limits<double>::infinity();
+      const auto p = std::size_t(std::max_element(row.begin(), row.end()) - row.begin());
+      if (p == 0 || p + 1 == row.size() || !std::isfinite(row[p - 1]) || !std::isfinite(row[p + 1]))
+        continue; // the crest is not inside the band
+      const double l = row[p - 1], m = row[p], r = row[p + 1], den = l - 2 * m + r;
+      ts.push_back(t);
+      xs.push_back((double(b_lo) + double(p) + (den < 0 ? 0.5 * (l - r) / den : 0.0)) * d.dx);
+    }
+    rows = ts.size();
+    if (rows < min_rows / 2) break;
+    const LinearFit f = fit_line(ts, xs);
+    v = f.slope;
+    u = f.intercept + f.slope * t_mid;
+  }
+  return rows;
+}
+
 // Fits a line to every ridge of one family in its fan-filtered diagram g by
 // the Hough transform: a family is constant along its lines, so the line
 // through a ridge is the one along which the mean of g is largest. The
 // ridges are the maxima of that mean over the offset u at the guide's speed;
-// each is refined over (u, v) on grids that shrink by 4 three times. Returns
-// the mean of the ridges' slopes weighted by their length^3 (the variance of
-// a fitted slope goes as 1 / length^3) and the number of ridges.
+// each is refined over (u, v) (refine_line), then fitted through its crest
+// (crest_line). Returns the mean of the ridges' slopes weighted by their
+// length^3 (the variance of a fitted slope goes as 1 / length^3) and the
+// number of ridges.
 std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g,
                                            const std::vector<char>& valid,
                                            const SpaceTimeDiagram& d, int sign, double guide) {
-  const double v0 = sign * guide;                // [m/s]
-  const double span_t = double(d.nt - 1) * d.dt; // [s]
-  const double span_x = double(d.nx - 1) * d.dx; // [m]
-  const double du = 0.25 * d.dx;
-  const double u_lo = -0.5 * std::abs(v0) * span_t, u_hi = span_x + 0.5 * std::abs(v0) * span_t;
-  std::vector<double> u_grid, s_grid;
-  std::vector<std::size_t> n_grid;
-  for (double u = u_lo; u <= u_hi; u += du) {
-    std::size_t n = 0;
-    s_grid.push_back(line_mean(g, valid, d, u, v0, n));
-    u_grid.push_back(u);
-    n_grid.push_back(n);
-  }
-  // Lines shorter than half the longest are left out: their mean is noisy.
-  const std::size_t min_rows =
-      std::max<std::size_t>(8, *std::max_element(n_grid.begin(), n_grid.end()) / 2);
-  for (std::size_t q = 0; q < s_grid.size(); ++q)
-    if (n_grid[q] < min_rows) s_grid[q] = -std::numeric_limits<double>::infinity();
+  const double v0 = sign * guide; // [m/s]
+  const HoughScan h = hough_scan(g, valid, d, v0);
+  const std::vector<double>& s_grid = h.mean;
   const double s_max = *std::max_element(s_grid.begin(), s_grid.end());
   double sum = 0, weight = 0;
   std::size_t ridges = 0;
@@ -93,81 +191,17 @@ std::pair<double, std::size_t> ridge_speed(const std::vector<double>& g,
     // strong maxima only: noise lines average out to well below a ridge
     if (!(s_grid[q] > 0.5 * s_max && s_grid[q] >= s_grid[q - 1] && s_grid[q] > s_grid[q + 1]))
       continue;
-    double u = u_grid[q], v = v0, best = s_grid[q];
-    double half_u = 2 * d.dx, half_v = 0.25 * std::abs(v0);
-    std::size_t rows = 0;
-    for (int round = 0; round < 4; ++round) {
-      const double u_c = u, v_c = v;
-      for (int a = -8; a <= 8; ++a)
-        for (int b = -8; b <= 8; ++b) {
-          const double uu = u_c + half_u * a / 8.0, vv = v_c + half_v * b / 8.0;
-          if (vv * sign <= 0) continue;
-          std::size_t n = 0;
-          const double s = line_mean(g, valid, d, uu, vv, n);
-          if (n >= min_rows && s > best) {
-            best = s;
-            u = uu;
-            v = vv;
-          }
-        }
-      half_u /= 4;
-      half_v /= 4;
-    }
-    // Least-squares line through the ridge's crest in each row: the largest
-    // g within the ridge's half width at half maximum of the Hough line,
-    // refined by a parabola; twice, the band re-centred on the new line.
+    double u = h.u[q], v = v0;
+    refine_line(g, valid, d, sign, h.min_rows, s_grid[q], u, v);
+    // The band: the ridge's half width at half maximum of the Hough line.
     std::size_t lo = q, hi = q;
     while (lo > 0 && s_grid[lo - 1] > 0.5 * s_grid[q])
       --lo;
     while (hi + 1 < s_grid.size() && s_grid[hi + 1] > 0.5 * s_grid[q])
       ++hi;
-    const double band = std::max(2 * d.dx, 0.5 * double(hi - lo) * du); // [m]
-    const double t_mid = 0.5 * span_t;
-    for (int pass = 0; pass < 2; ++pass) {
-      // g averaged over 13 rows along the line's direction: the family is
-      // constant along it and keeps its crest, row noise averages out.
-      const auto along = [&](std::size_t k, long b) {
-        double sum_g = 0;
-        int n_g = 0;
-        for (long j = -30; j <= 30; ++j) {
-          const long kk = long(k) + j;
-          const double xb = double(b) + v * double(j) * d.dt / d.dx;
-          if (kk < 0 || kk >= long(d.nt) || xb < 0 || xb > double(d.nx - 1)) continue;
-          const auto b0 = std::min(std::size_t(xb), d.nx - 2);
-          const double f = xb - double(b0);
-          const std::size_t c = std::size_t(kk) * d.nx + b0;
-          if (!valid[c] || !valid[c + 1]) continue;
-          sum_g += (1 - f) * g[c] + f * g[c + 1];
-          ++n_g;
-        }
-        return n_g ? sum_g / n_g : -std::numeric_limits<double>::infinity();
-      };
-      std::vector<double> ts, xs;
-      for (std::size_t k = 0; k < d.nt; ++k) {
-        const double t = double(k) * d.dt, xc = u + v * (t - t_mid);
-        const long b_lo = std::max(1L, long(std::ceil((xc - band) / d.dx)));
-        const long b_hi = std::min(long(d.nx) - 2, long(std::floor((xc + band) / d.dx)));
-        if (b_hi - b_lo < 2) continue;
-        std::vector<double> row(std::size_t(b_hi - b_lo + 1));
-        for (long b = b_lo; b <= b_hi; ++b)
-          row[std::size_t(b - b_lo)] = valid[k * d.nx + std::size_t(b)]
-                                           ? along(k, b)
-                                           : -std::numeric_limits<double>::infinity();
-        const auto p = std::size_t(std::max_element(row.begin(), row.end()) - row.begin());
-        if (p == 0 || p + 1 == row.size() || !std::isfinite(row[p - 1]) ||
-            !std::isfinite(row[p + 1]))
-          continue; // the crest is not inside the band
-        const double l = row[p - 1], m = row[p], r = row[p + 1], den = l - 2 * m + r;
-        ts.push_back(t);
-        xs.push_back((double(b_lo) + double(p) + (den < 0 ? 0.5 * (l - r) / den : 0.0)) * d.dx);
-      }
-      rows = ts.size();
-      if (rows < min_rows / 2) break;
-      const LinearFit f = fit_line(ts, xs);
-      v = f.slope;
-      u = f.intercept + f.slope * t_mid;
-    }
-    if (rows < min_rows / 2 || v * sign <= 0) continue;
+    const double band = std::max(2 * d.dx, 0.5 * double(hi - lo) * h.du); // [m]
+    const std::size_t rows = crest_line(g, valid, d, band, h.min_rows, u, v);
+    if (rows < h.min_rows / 2 || v * sign <= 0) continue;
     const double w = std::pow(double(rows), 3);
     sum += v * w;
     weight += w;

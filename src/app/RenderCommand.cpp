@@ -106,121 +106,157 @@ void add_file(nlohmann::json& files, const std::string& path) {
 
 } // namespace
 
-nlohmann::json render_run(const RenderOptions& o) {
+namespace {
+
+// What a render call draws with, opened once.
+struct RenderJob {
+  const RenderOptions& o;
+  const RunReader& run;
+  std::string out;
+  render::SceneGeometry geometry;
+  render::SnapshotStyle style;
+  render::Canvas& canvas;
+  nlohmann::json& files;
+  bool progress;
+};
+
+// The size and view, and the colour map (a bad name fails here, before any drawing).
+render::SnapshotStyle checked_style(const RenderOptions& o) {
   if (o.width <= 0 || o.height <= 0 || o.width > 8192 || o.height > 8192)
     throw InputError("render --size: width and height must be 1..8192 pixels");
   if (o.view != "side" && o.view != "perspective" && o.view != "both")
     throw InputError("render --view '" + o.view + "': allowed side, perspective, both");
-  const RunReader run(o.dir);
-  const bool progress = !o.quiet && isatty(fileno(stderr));
-  const std::string out = o.out.empty() ? o.dir + "/figures" : o.out;
-  fs::create_directories(out);
-  const auto geometry = render::parse_scene_geometry(run.scene_resolved());
-  render::SnapshotStyle style;
   try {
-    style = style_of(o);
+    render::SnapshotStyle style = style_of(o);
     render::make_color_map(style.color_map, 0, 1);
+    return style;
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("render --color-map: ") + e.what());
   }
-  render::Canvas canvas(o.width, o.height);
-  nlohmann::json report, files = nlohmann::json::array();
-  std::vector<double> frame_seconds;
+}
 
-  if (run.frame_count() == 0 && !o.movie.empty())
-    throw InputError("render " + o.dir +
+// The snapshots of the frames asked for, in each view; returns each one's drawing time [s].
+std::vector<double> draw_snapshots(RenderJob& job) {
+  const RunReader& run = job.run;
+  if (run.frame_count() == 0 && !job.o.movie.empty())
+    throw InputError("render " + job.o.dir +
                      " --movie: run.h5 has no frames (give the scene "
                      "[output] frames_every_s)");
-  if (run.frame_count() == 0 && !o.quiet)
+  if (run.frame_count() == 0 && !job.o.quiet)
     fmt::print(stderr, "render: {} has no frames: no snapshots (scene [output] frames_every_s)\n",
-               o.dir);
-  const auto picks = frame_indices(o.frames, run.frame_count(), o.dir);
+               job.o.dir);
+  const auto picks = frame_indices(job.o.frames, run.frame_count(), job.o.dir);
   std::vector<std::string> views;
-  if (o.view != "perspective") views.push_back("side");
-  if (o.view != "side") views.push_back("perspective");
+  if (job.o.view != "perspective") views.push_back("side");
+  if (job.o.view != "side") views.push_back("perspective");
+  std::vector<double> frame_seconds;
   for (std::size_t n = 0; n < picks.size(); ++n) {
     const FrameView f = run.frame(picks[n]);
     for (const auto& v : views) {
-      style.view = v;
+      job.style.view = v;
       const auto t0 = Clock::now();
       try {
-        render::draw_snapshot(canvas, geometry, f, style);
+        render::draw_snapshot(job.canvas, job.geometry, f, job.style);
       } catch (const std::invalid_argument& e) {
         throw InputError(std::string("render: ") + e.what());
       }
-      const std::string path = fmt::format("{}/snapshot_{}_{:06d}.png", out, v, picks[n]);
-      canvas.write_png(path);
+      const std::string path = fmt::format("{}/snapshot_{}_{:06d}.png", job.out, v, picks[n]);
+      job.canvas.write_png(path);
       frame_seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-      add_file(files, path);
+      add_file(job.files, path);
     }
-    if (progress && picks.size() > 1)
+    if (job.progress && picks.size() > 1)
       fmt::print(stderr, "\rrender: snapshot {}/{}", n + 1, picks.size());
   }
-  if (progress && picks.size() > 1) fmt::print(stderr, "\n");
+  if (job.progress && picks.size() > 1) fmt::print(stderr, "\n");
+  return frame_seconds;
+}
 
-  if (o.plots) {
-    const RunAnalysis a = o.analysis ? *o.analysis : analyze_run(run);
-    // The series the growth fit used: the coarse-grained A_t when there is one.
-    const char* area = heap_area_series(run.has_series("heap_area_cg_m2"));
-    if (run.has_series(area)) {
-      render::growth_figure(canvas, run.series(area), a.growth, out + "/growth.png");
-      add_file(files, out + "/growth.png");
+// tau against phi, and gamma against h with its line when two points or more fit one.
+void draw_point_figures(RenderJob& job, const std::vector<render::RunPoint>& pts) {
+  render::tau_phi_figure(job.canvas, pts, job.out + "/tau_phi.png");
+  add_file(job.files, job.out + "/tau_phi.png");
+  std::optional<LinearFit> line;
+  if (pts.size() >= 2) {
+    std::vector<double> hs, gs;
+    for (const auto& p : pts) {
+      hs.push_back(p.flow_height_m);
+      gs.push_back(p.gamma_per_s);
     }
-    if (run.has_series("m_out_kg") && run.has_series("q_out_kg_per_s")) {
-      render::outflow_figure(canvas, run.series("m_out_kg"), run.series("q_out_kg_per_s"),
-                             out + "/outflow.png");
-      add_file(files, out + "/outflow.png");
-    }
-    if (run.has_spacetime()) {
-      render::spacetime_figure(canvas, run.spacetime(), a.steady_from_s, out + "/spacetime.png");
-      add_file(files, out + "/spacetime.png");
-    }
-    // The coarse-grained fields of the last frame that has them.
-    if (run.frame_count() > 0)
-      if (const auto f = run.frame_fields(run.frame_count() - 1)) {
-        const double t = run.frame(run.frame_count() - 1).time;
-        for (const char* which : {"packing_fraction", "speed"}) {
-          const std::string path = out + "/fields_" + which + ".png";
-          render::field_figure(canvas, *f, which, t, path);
-          add_file(files, path);
-        }
-      }
-    const auto pts = run_points(o.dir, a.json);
-    if (!pts.empty()) {
-      render::tau_phi_figure(canvas, pts, out + "/tau_phi.png");
-      add_file(files, out + "/tau_phi.png");
-      std::optional<LinearFit> line;
-      if (pts.size() >= 2) {
-        std::vector<double> hs, gs;
-        for (const auto& p : pts) {
-          hs.push_back(p.flow_height_m);
-          gs.push_back(p.gamma_per_s);
-        }
-        try {
-          line = fit_line(hs, gs);
-        } catch (const std::invalid_argument&) {
-        }
-      }
-      render::gamma_h_figure(canvas, pts, line, out + "/gamma_h.png");
-      add_file(files, out + "/gamma_h.png");
+    try {
+      line = fit_line(hs, gs);
+    } catch (const std::invalid_argument&) {
     }
   }
+  render::gamma_h_figure(job.canvas, pts, line, job.out + "/gamma_h.png");
+  add_file(job.files, job.out + "/gamma_h.png");
+}
 
-  if (!o.movie.empty()) {
-    render::MovieWriter movie(o.movie, o.width, o.height, o.fps);
-    style.view = o.view == "perspective" ? "perspective" : "side";
-    const std::size_t count = run.frame_count();
-    for (std::size_t i = 0; i < count; ++i) {
-      render::draw_snapshot(canvas, geometry, run.frame(i), style);
-      movie.add_frame(canvas);
-      if (progress) fmt::print(stderr, "\rrender: movie frame {}/{}", i + 1, count);
-    }
-    if (progress && count) fmt::print(stderr, "\n");
-    movie.close();
-    if (movie.frames() > 0) add_file(files, movie.path());
-    report["movie"] = {
-        {"path", movie.path()}, {"encoder", movie.encoder()}, {"frames", movie.frames()}};
+// The plots of the series, the space-time diagram, the last fields and the paper's figures.
+void draw_plots(RenderJob& job) {
+  const RunReader& run = job.run;
+  const std::string& out = job.out;
+  const RunAnalysis a = job.o.analysis ? *job.o.analysis : analyze_run(run);
+  // The series the growth fit used: the coarse-grained A_t when there is one.
+  const char* area = heap_area_series(run.has_series("heap_area_cg_m2"));
+  if (run.has_series(area)) {
+    render::growth_figure(job.canvas, run.series(area), a.growth, out + "/growth.png");
+    add_file(job.files, out + "/growth.png");
   }
+  if (run.has_series("m_out_kg") && run.has_series("q_out_kg_per_s")) {
+    render::outflow_figure(job.canvas, run.series("m_out_kg"), run.series("q_out_kg_per_s"),
+                           out + "/outflow.png");
+    add_file(job.files, out + "/outflow.png");
+  }
+  if (run.has_spacetime()) {
+    render::spacetime_figure(job.canvas, run.spacetime(), a.steady_from_s, out + "/spacetime.png");
+    add_file(job.files, out + "/spacetime.png");
+  }
+  // The coarse-grained fields of the last frame that has them.
+  if (run.frame_count() > 0)
+    if (const auto f = run.frame_fields(run.frame_count() - 1)) {
+      const double t = run.frame(run.frame_count() - 1).time;
+      for (const char* which : {"packing_fraction", "speed"}) {
+        const std::string path = out + "/fields_" + which + ".png";
+        render::field_figure(job.canvas, *f, which, t, path);
+        add_file(job.files, path);
+      }
+    }
+  const auto pts = run_points(job.o.dir, a.json);
+  if (!pts.empty()) draw_point_figures(job, pts);
+}
+
+// Every frame into the movie; returns its path, encoder and frame count.
+nlohmann::json write_movie(RenderJob& job) {
+  const RenderOptions& o = job.o;
+  render::MovieWriter movie(o.movie, o.width, o.height, o.fps);
+  job.style.view = o.view == "perspective" ? "perspective" : "side";
+  const std::size_t count = job.run.frame_count();
+  for (std::size_t i = 0; i < count; ++i) {
+    render::draw_snapshot(job.canvas, job.geometry, job.run.frame(i), job.style);
+    movie.add_frame(job.canvas);
+    if (job.progress) fmt::print(stderr, "\rrender: movie frame {}/{}", i + 1, count);
+  }
+  if (job.progress && count) fmt::print(stderr, "\n");
+  movie.close();
+  if (movie.frames() > 0) add_file(job.files, movie.path());
+  return {{"path", movie.path()}, {"encoder", movie.encoder()}, {"frames", movie.frames()}};
+}
+
+} // namespace
+
+nlohmann::json render_run(const RenderOptions& o) {
+  render::SnapshotStyle style = checked_style(o);
+  const RunReader run(o.dir);
+  const std::string out = o.out.empty() ? o.dir + "/figures" : o.out;
+  fs::create_directories(out);
+  render::Canvas canvas(o.width, o.height);
+  nlohmann::json report, files = nlohmann::json::array();
+  RenderJob job{o,     run,    out,   render::parse_scene_geometry(run.scene_resolved()),
+                style, canvas, files, !o.quiet && isatty(fileno(stderr))};
+  const std::vector<double> frame_seconds = draw_snapshots(job);
+  if (o.plots) draw_plots(job);
+  if (!o.movie.empty()) report["movie"] = write_movie(job);
   report["files"] = files;
   report["frame_seconds"] = frame_seconds;
   report["gl"] = canvas.gl_description();

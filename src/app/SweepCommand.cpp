@@ -253,20 +253,19 @@ nlohmann::json run_or_reuse(const std::string& dir, const SweepRun& run, const S
   return row_of(dir, run.swept, nlohmann::json::parse(in));
 }
 
-nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<SweepRun>& runs,
-                              const std::vector<std::string>& keys, const SweepOptions& o) {
-  Mpi mpi;
-  // Check every run's scene before running any (a bad value fails at once).
-  for (const auto& r : runs)
-    (void)load_scene(r.scene, r.sets);
-  fs::create_directories(out_dir);
+namespace {
+
+// This rank's share of the runs (every size-th from its rank), each run or
+// taken from its folder; a run that fails is recorded with its reason and
+// the others go on: every rank must reach the gather, or the others wait
+// there for ever.
+nlohmann::json run_my_share(const Mpi& mpi, const std::string& out_dir,
+                            const std::vector<SweepRun>& runs, const SweepOptions& o) {
   nlohmann::json mine = nlohmann::json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (int(i % std::size_t(mpi.size)) != mpi.rank) continue;
     const std::string dir = (fs::path(out_dir) / run_name(i, runs[i].swept)).string();
     nlohmann::json row;
-    // A run that fails is recorded with its reason and the others go on:
-    // every rank must reach the gather, or the others wait there for ever.
     try {
       row = run_or_reuse(dir, runs[i], o, mpi.rank, i, runs.size());
     } catch (const std::exception& e) {
@@ -278,21 +277,13 @@ nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<Swee
     row["scene"] = runs[i].scene;
     mine.push_back(row);
   }
-  const auto gathered = mpi.gather(json_text(mine, -1));
-  if (mpi.rank != 0) return {};
+  return mine;
+}
 
-  std::vector<nlohmann::json> rows(runs.size());
-  for (const auto& text : gathered)
-    for (const auto& r : nlohmann::json::parse(text))
-      rows[r["index"].get<std::size_t>()] = r;
-  nlohmann::json out;
-  out["keys"] = keys;
-  out["ranks"] = mpi.size;
-  out["dir"] = out_dir;
-  out["runs"] = rows;
-  out["failed_runs"] = std::count_if(
-      rows.begin(), rows.end(), [](const nlohmann::json& r) { return r.value("failed", false); });
-  // The paper's relations: tan(phi_inf) = mu_i + mu_w h / W, gamma against h.
+// The paper's relations over the runs: tan(phi_inf) = mu_i + mu_w h / W and
+// gamma against h, into out["fits"]; returns the gamma line for its figure.
+std::optional<LinearFit> fit_relations(const std::vector<nlohmann::json>& rows,
+                                       nlohmann::json& out) {
   std::vector<double> hw, tp, hs, gs;
   for (const auto& r : rows) {
     if (usable(r, {"tan_phi_inf", "flow_height_m", "width_m"})) {
@@ -322,27 +313,58 @@ nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<Swee
   } catch (const std::invalid_argument& e) {
     out["fits"]["gamma_vs_h"] = {{"error", e.what()}};
   }
-  write_json_atomically(out_dir + "/sweep.json", out);
-  {
-    std::ostringstream csv;
+  return gamma_line;
+}
+
+// sweep.csv: the swept keys, then tau, phi_inf, h, gamma, R^2, folder and error per run.
+void write_sweep_csv(const std::string& out_dir, const std::vector<nlohmann::json>& rows,
+                     const std::vector<std::string>& keys) {
+  std::ostringstream csv;
+  for (const auto& k : keys)
+    csv << k << ",";
+  csv << "tau_s,phi_inf_deg,flow_height_m,gamma_per_s,growth_r2,dir,error\n";
+  auto cell = [](const nlohmann::json& r, const char* k) {
+    return r.contains(k) && r[k].is_number() ? fmt::format("{:.6g}", r[k].get<double>())
+                                             : std::string();
+  };
+  for (const auto& r : rows) {
     for (const auto& k : keys)
-      csv << k << ",";
-    csv << "tau_s,phi_inf_deg,flow_height_m,gamma_per_s,growth_r2,dir,error\n";
-    auto cell = [](const nlohmann::json& r, const char* k) {
-      return r.contains(k) && r[k].is_number() ? fmt::format("{:.6g}", r[k].get<double>())
-                                               : std::string();
-    };
-    for (const auto& r : rows) {
-      for (const auto& k : keys)
-        csv << (r.contains("set") ? r["set"].value(k, std::string()) : std::string()) << ",";
-      csv << cell(r, "tau_s") << "," << cell(r, "phi_inf_deg") << "," << cell(r, "flow_height_m")
-          << "," << cell(r, "gamma_per_s") << "," << cell(r, "growth_r2") << ","
-          << r["dir"].get<std::string>() << ","
-          << (r.contains("error") ? csv_quoted(r["error"].get<std::string>()) : std::string())
-          << "\n";
-    }
-    write_file_atomically(out_dir + "/sweep.csv", csv.str(), "the sweep table");
+      csv << (r.contains("set") ? r["set"].value(k, std::string()) : std::string()) << ",";
+    csv << cell(r, "tau_s") << "," << cell(r, "phi_inf_deg") << "," << cell(r, "flow_height_m")
+        << "," << cell(r, "gamma_per_s") << "," << cell(r, "growth_r2") << ","
+        << r["dir"].get<std::string>() << ","
+        << (r.contains("error") ? csv_quoted(r["error"].get<std::string>()) : std::string())
+        << "\n";
   }
+  write_file_atomically(out_dir + "/sweep.csv", csv.str(), "the sweep table");
+}
+
+} // namespace
+
+nlohmann::json run_sweep_runs(const std::string& out_dir, const std::vector<SweepRun>& runs,
+                              const std::vector<std::string>& keys, const SweepOptions& o) {
+  Mpi mpi;
+  // Check every run's scene before running any (a bad value fails at once).
+  for (const auto& r : runs)
+    (void)load_scene(r.scene, r.sets);
+  fs::create_directories(out_dir);
+  const auto gathered = mpi.gather(json_text(run_my_share(mpi, out_dir, runs, o), -1));
+  if (mpi.rank != 0) return {};
+
+  std::vector<nlohmann::json> rows(runs.size());
+  for (const auto& text : gathered)
+    for (const auto& r : nlohmann::json::parse(text))
+      rows[r["index"].get<std::size_t>()] = r;
+  nlohmann::json out;
+  out["keys"] = keys;
+  out["ranks"] = mpi.size;
+  out["dir"] = out_dir;
+  out["runs"] = rows;
+  out["failed_runs"] = std::count_if(
+      rows.begin(), rows.end(), [](const nlohmann::json& r) { return r.value("failed", false); });
+  const std::optional<LinearFit> gamma_line = fit_relations(rows, out);
+  write_json_atomically(out_dir + "/sweep.json", out);
+  write_sweep_csv(out_dir, rows, keys);
   std::vector<render::RunPoint> pts;
   for (const auto& r : rows)
     if (usable(r, {"tau_s", "tan_phi_inf", "gamma_per_s", "flow_height_m"}))

@@ -191,6 +191,8 @@ inline constexpr LaneCounts kPrefix = bits_below(false), kUpTo = bits_below(true
 // idle and mispredict its exit at most rows). Tests pairs [k, k_end) until the
 // block has no room for four more; k, r and cross then say where it stopped.
 // r is the position in rows.row of the row of pair k - 1.
+// One function of about 90 lines, on purpose: the whole loop is one
+// kernel whose vector state stays in registers from one chunk to the next.
 template <bool Periodic, int B, int H>
 inline int test_pairs_avx2(const RowTestIn& in, const PairRows& rows, std::uint32_t& k,
                            std::uint32_t k_end, std::int32_t& r, std::uint32_t& cross,

@@ -54,6 +54,8 @@ inline void load_transposed(const double* pos, const std::uint32_t* g, __m512d& 
 
 // Pairs [k, k_end) of the list, eight at a time, until the block has no room
 // for eight more; k, r and cross then say where it stopped (as test_pairs_avx2).
+// One function of about 90 lines, on purpose: the whole loop is one
+// kernel whose vector state stays in registers from one chunk to the next.
 template <bool Periodic, int B, int H>
 inline int test_pairs_avx512(const RowTestIn& in, const PairRows& rows, std::uint32_t& k,
                              std::uint32_t k_end, std::int32_t& r, std::uint32_t& cross,

@@ -112,6 +112,28 @@ void keep_touching(const RowTestInput& in, const std::uint32_t* cand, std::size_
 #endif
   out.resize(at + kept);
 }
+// The threads' rows into one list: row starts from the counts, then each
+// thread's contiguous block of rows copied to its place.
+void join_rows(const std::vector<ThreadRows>& rows, const std::vector<std::size_t>& first_row,
+               const std::vector<std::uint32_t>& row_count, bool periodic, PairList& out) {
+  const std::size_t n = row_count.size();
+  out.row_start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    out.row_start[i + 1] = out.row_start[i] + row_count[i];
+  const std::size_t pairs = out.row_start[n];
+  out.partner.resize(pairs);
+  out.shift_x.resize(periodic ? pairs + kShiftPad : 0);
+  out.shift_y.resize(periodic ? pairs + kShiftPad : 0);
+  for (std::size_t t = 0; t < rows.size(); ++t) {
+    if (rows[t].partner.empty()) continue;
+    const std::size_t at = out.row_start[first_row[t]];
+    std::copy(rows[t].partner.begin(), rows[t].partner.end(), out.partner.begin() + at);
+    if (periodic) {
+      std::copy(rows[t].sx.begin(), rows[t].sx.end(), out.shift_x.begin() + at);
+      std::copy(rows[t].sy.begin(), rows[t].sy.end(), out.shift_y.begin() + at);
+    }
+  }
+}
 } // namespace
 
 void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
@@ -121,6 +143,8 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
   const auto& start = grid.cell_start();
   const auto& order = grid.order();
   const double lx = box.length_x(), ly = box.length_y();
+  // One function over 80 lines, on purpose: the row loop is the rebuild's
+  // hot loop, and its pointers are hoisted once for it (see below).
   // Along a periodic axis narrower than three cells the 27-cell stencil would
   // visit one cell twice; the scene builder refuses such boxes.
   std::vector<std::uint32_t> row_count(n, 0);
@@ -202,23 +226,7 @@ void build_pair_list(const ParticleStore& s, const CellGrid& grid, double skin,
       row_count[i] = static_cast<std::uint32_t>(local.partner.size() - before);
     }
   }
-  out.row_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    out.row_start[i + 1] = out.row_start[i] + row_count[i];
-  const std::size_t pairs = out.row_start[n];
-  out.partner.resize(pairs);
-  out.shift_x.resize(box.any() ? pairs + kShiftPad : 0);
-  out.shift_y.resize(box.any() ? pairs + kShiftPad : 0);
-  // Each thread handled a contiguous block of rows: copy it to its place.
-  for (int t = 0; t < nthreads; ++t) {
-    if (rows[t].partner.empty()) continue;
-    const std::size_t at = out.row_start[first_row[t]];
-    std::copy(rows[t].partner.begin(), rows[t].partner.end(), out.partner.begin() + at);
-    if (box.any()) {
-      std::copy(rows[t].sx.begin(), rows[t].sx.end(), out.shift_x.begin() + at);
-      std::copy(rows[t].sy.begin(), rows[t].sy.end(), out.shift_y.begin() + at);
-    }
-  }
+  join_rows(rows, first_row, row_count, box.any(), out);
 }
 
 void build_wall_list(const ParticleStore& s, const std::vector<Plane>& walls, double skin,

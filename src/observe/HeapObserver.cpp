@@ -10,13 +10,113 @@
 
 namespace hf {
 
+namespace {
+
+constexpr double kNoTop = -std::numeric_limits<double>::infinity();
+
+// A_t by profile, and the line fit of the static surface over the bins
+// where the heap is at least d thick: phi_t [deg] and the rms residual [m].
+void fit_surface(const HeapParams& p, const std::vector<double>& top, double tilt,
+                 HeapObserver::Measure& m) {
+  const int nb = static_cast<int>(top.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+  for (int b = 0; b < nb; ++b) {
+    const double thick = top[b] == kNoTop ? 0.0 : std::max(0.0, top[b] - p.z_base);
+    m.area_profile += thick * p.bin_width;
+    const double xc = (b + 0.5) * p.bin_width;
+    if (thick < p.diameter || xc < p.fit_x_min || xc > p.fit_x_max) continue;
+    sx += xc;
+    sy += top[b];
+    sxx += xc * xc;
+    sxy += xc * top[b];
+    n += 1;
+  }
+  m.phi_deg = m.residual = std::numeric_limits<double>::quiet_NaN();
+  if (!(n >= 3 && n * sxx - sx * sx > 0)) return;
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx); // dz/dx [-]
+  const double icpt = (sy - slope * sx) / n;
+  double rss = 0;
+  for (int b = 0; b < nb; ++b) {
+    const double xc = (b + 0.5) * p.bin_width;
+    const double thick = top[b] == kNoTop ? 0.0 : top[b] - p.z_base;
+    if (thick < p.diameter || xc < p.fit_x_min || xc > p.fit_x_max) continue;
+    const double r = top[b] - (icpt + slope * xc);
+    rss += r * r;
+  }
+  m.residual = std::sqrt(rss / n);
+  m.phi_deg = (tilt + std::atan(-slope)) * 180.0 / std::numbers::pi;
+}
+
+// Flow height per bin [m]: the slices (with at least 2 grains) moving
+// faster than flow_fraction of the fastest slice; and its mean over the fit range.
+void flow_heights(const HeapParams& p, const std::vector<double>& sum_vx,
+                  const std::vector<int>& count, int nb, int nz, double v_static,
+                  HeapObserver::Measure& m) {
+  m.h.assign(nb, 0.0);
+  double h_sum = 0, h_n = 0;
+  for (int b = 0; b < nb; ++b) {
+    double v_surface = 0;
+    for (int k = 0; k < nz; ++k) {
+      const std::size_t c = std::size_t(b) * nz + k;
+      if (count[c] >= 2) v_surface = std::max(v_surface, sum_vx[c] / count[c]);
+    }
+    if (v_surface <= v_static) continue;
+    int flowing = 0;
+    for (int k = 0; k < nz; ++k) {
+      const std::size_t c = std::size_t(b) * nz + k;
+      if (count[c] >= 2 && sum_vx[c] / count[c] > p.flow_fraction * v_surface) ++flowing;
+    }
+    m.h[b] = flowing * p.slice;
+    const double xc = (b + 0.5) * p.bin_width;
+    if (xc >= p.fit_x_min && xc <= p.fit_x_max) {
+      h_sum += m.h[b];
+      h_n += 1;
+    }
+  }
+  m.flow_height = h_n > 0 ? h_sum / h_n : 0.0;
+}
+
+// Mean v_x per z slice and, of the moving grains, per y slice, over the fit range [m/s].
+void velocity_profiles(const HeapParams& p, const ParticleStore& s, double v_static,
+                       HeapObserver::Measure& m) {
+  const int nzp = std::max(1, static_cast<int>(std::ceil(p.profile_height / p.slice)));
+  // The y profile's axis is the scene's gap: a recorded grid keeps its columns.
+  const int nyp = std::max(1, static_cast<int>(std::ceil(p.width / p.slice)));
+  std::vector<double> vz(nzp, 0.0), vy(nyp, 0.0);
+  std::vector<int> cz(nzp, 0), cy(nyp, 0);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.state[i] != ParticleState::free || s.x[i] < p.fit_x_min || s.x[i] > p.fit_x_max) continue;
+    const int k = static_cast<int>((s.z[i] - p.z_base) / p.slice);
+    if (k >= 0 && k < nzp) {
+      vz[k] += s.vx[i];
+      cz[k] += 1;
+    }
+    const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    const int j = std::clamp(static_cast<int>(s.y[i] / p.slice), 0, nyp - 1);
+    if (speed >= v_static) {
+      vy[j] += s.vx[i];
+      cy[j] += 1;
+    }
+  }
+  for (int k = 0; k < nzp; ++k)
+    vz[k] = cz[k] > 0 ? vz[k] / cz[k] : 0.0;
+  for (int j = 0; j < nyp; ++j)
+    vy[j] = cy[j] > 0 ? vy[j] / cy[j] : 0.0;
+  m.vx_z = std::move(vz);
+  m.vx_y = std::move(vy);
+}
+
+} // namespace
+
+// The static grains (by speed, or by streak), A_t by count, the top of the
+// static heap per x bin and the mean v_x per bin and z slice, in one pass
+// over the grains; then the surface fit, flow heights and profiles from them.
 HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
   const ParticleStore& s = sim.particles();
   const double width = channel_gap_now(sim, m_p.width), tilt = channel_tilt_now(sim, m_p.tilt);
   const int nb = std::max(1, static_cast<int>(std::ceil(m_p.length / m_p.bin_width)));
   const double v_static = m_p.static_speed * std::sqrt(m_p.g * m_p.diameter); // [m/s]
-  constexpr double none = -std::numeric_limits<double>::infinity();
-  std::vector<double> top(nb, none);
+  std::vector<double> top(nb, kNoTop);
   double z_max = m_p.z_base;
   for (std::size_t i = 0; i < s.size(); ++i)
     if (s.state[i] == ParticleState::free) z_max = std::max(z_max, s.z[i]);
@@ -40,85 +140,9 @@ HeapObserver::Measure HeapObserver::measure(const Simulation& sim) const {
     count[std::size_t(b) * nz + k] += 1;
   }
   m.area_count = v_static_total / (m_p.packing_fraction * width);
-  // Surface fit over the bins where the static heap is at least d thick.
-  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
-  for (int b = 0; b < nb; ++b) {
-    const double thick = top[b] == none ? 0.0 : std::max(0.0, top[b] - m_p.z_base);
-    m.area_profile += thick * m_p.bin_width;
-    const double xc = (b + 0.5) * m_p.bin_width;
-    if (thick < m_p.diameter || xc < m_p.fit_x_min || xc > m_p.fit_x_max) continue;
-    sx += xc;
-    sy += top[b];
-    sxx += xc * xc;
-    sxy += xc * top[b];
-    n += 1;
-  }
-  m.phi_deg = m.residual = std::numeric_limits<double>::quiet_NaN();
-  if (n >= 3 && n * sxx - sx * sx > 0) {
-    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx); // dz/dx [-]
-    const double icpt = (sy - slope * sx) / n;
-    double rss = 0;
-    for (int b = 0; b < nb; ++b) {
-      const double xc = (b + 0.5) * m_p.bin_width;
-      const double thick = top[b] == none ? 0.0 : top[b] - m_p.z_base;
-      if (thick < m_p.diameter || xc < m_p.fit_x_min || xc > m_p.fit_x_max) continue;
-      const double r = top[b] - (icpt + slope * xc);
-      rss += r * r;
-    }
-    m.residual = std::sqrt(rss / n);
-    m.phi_deg = (tilt + std::atan(-slope)) * 180.0 / std::numbers::pi;
-  }
-  // Flow height per bin: slices (with at least 2 grains) moving faster than
-  // flow_fraction of the fastest slice.
-  m.h.assign(nb, 0.0);
-  double h_sum = 0, h_n = 0;
-  for (int b = 0; b < nb; ++b) {
-    double v_surface = 0;
-    for (int k = 0; k < nz; ++k) {
-      const std::size_t c = std::size_t(b) * nz + k;
-      if (count[c] >= 2) v_surface = std::max(v_surface, sum_vx[c] / count[c]);
-    }
-    if (v_surface <= v_static) continue;
-    int flowing = 0;
-    for (int k = 0; k < nz; ++k) {
-      const std::size_t c = std::size_t(b) * nz + k;
-      if (count[c] >= 2 && sum_vx[c] / count[c] > m_p.flow_fraction * v_surface) ++flowing;
-    }
-    m.h[b] = flowing * m_p.slice;
-    const double xc = (b + 0.5) * m_p.bin_width;
-    if (xc >= m_p.fit_x_min && xc <= m_p.fit_x_max) {
-      h_sum += m.h[b];
-      h_n += 1;
-    }
-  }
-  m.flow_height = h_n > 0 ? h_sum / h_n : 0.0;
-  // Velocity profiles over the fit range.
-  const int nzp = std::max(1, static_cast<int>(std::ceil(m_p.profile_height / m_p.slice)));
-  // The y profile's axis is the scene's gap: a recorded grid keeps its columns.
-  const int nyp = std::max(1, static_cast<int>(std::ceil(m_p.width / m_p.slice)));
-  std::vector<double> vz(nzp, 0.0), vy(nyp, 0.0);
-  std::vector<int> cz(nzp, 0), cy(nyp, 0);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.state[i] != ParticleState::free || s.x[i] < m_p.fit_x_min || s.x[i] > m_p.fit_x_max)
-      continue;
-    const int k = static_cast<int>((s.z[i] - m_p.z_base) / m_p.slice);
-    if (k >= 0 && k < nzp) {
-      vz[k] += s.vx[i];
-      cz[k] += 1;
-    }
-    const double speed = std::sqrt(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
-    const int j = std::clamp(static_cast<int>(s.y[i] / m_p.slice), 0, nyp - 1);
-    if (speed >= v_static) {
-      vy[j] += s.vx[i];
-      cy[j] += 1;
-    }
-  }
-  for (int k = 0; k < nzp; ++k)
-    vz[k] = cz[k] > 0 ? vz[k] / cz[k] : 0.0;
-  for (int j = 0; j < nyp; ++j)
-    vy[j] = cy[j] > 0 ? vy[j] / cy[j] : 0.0;
-  m.vx_z = std::move(vz);
-  m.vx_y = std::move(vy);
+  fit_surface(m_p, top, tilt, m);
+  flow_heights(m_p, sum_vx, count, nb, nz, v_static, m);
+  velocity_profiles(m_p, s, v_static, m);
   return m;
 }
 
