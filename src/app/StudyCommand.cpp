@@ -137,8 +137,127 @@ nlohmann::json read_json(const fs::path& p) {
 
 } // namespace
 
+namespace {
+
+// One setting of a case as run: its wall time [s] and observables.
+struct Done {
+  const Setting* s;
+  double wall;
+  std::vector<double> values;
+};
+
+// Every setting of the case, run unless its folder has a summary already.
+std::vector<Done> run_case(const Case& c, const StudyOptions& o) {
+  std::vector<Done> done;
+  for (const Setting& s : c.settings) {
+    std::string tag = s.label;
+    for (char& ch : tag)
+      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    const std::string dir = (fs::path(o.out) / c.name / tag).string();
+    if (!fs::exists(fs::path(dir) / "summary.json")) {
+      fmt::print("study accuracy: {} at {}\n", c.name, s.label);
+      std::fflush(stdout);
+      RunOptions ro;
+      ro.scene = c.scene;
+      ro.out = dir;
+      ro.sets = c.base;
+      ro.sets.insert(ro.sets.end(), s.sets.begin(), s.sets.end());
+      ro.threads = o.threads;
+      ro.progress = false;
+      run_scene(ro);
+      if (c.analyze) analyze_dir(dir);
+    }
+    const auto summary = read_json(fs::path(dir) / "summary.json");
+    const auto analysis = read_json(fs::path(dir) / "analysis.json");
+    Done d{&s, summary.value("wall_seconds", NAN), {}};
+    for (const auto& ob : c.observables)
+      d.values.push_back(ob.read(summary, analysis));
+    done.push_back(d);
+  }
+  return done;
+}
+
+// The case's table on the page and its rows in accuracy.json; its curves
+// (relative error against log10 wall time) for the Pareto plot.
+void report_case(const Case& c, const std::vector<Done>& done, std::string& md,
+                 nlohmann::json& result, std::vector<render::Curve>& curves, std::size_t& color) {
+  static const std::array<std::array<unsigned char, 3>, 6> colors{{{31, 119, 180},
+                                                                   {214, 39, 40},
+                                                                   {44, 160, 44},
+                                                                   {148, 103, 189},
+                                                                   {255, 127, 14},
+                                                                   {23, 190, 207}}};
+  const Done* ref = nullptr;
+  for (const auto& d : done)
+    if (d.s->reference) ref = &d;
+  md += fmt::format("\n## {}\n\n| setting | wall s | speed-up |", c.name);
+  for (const auto& ob : c.observables)
+    md += fmt::format(" {} | error |", ob.name + (ob.unit.empty() ? "" : " [" + ob.unit + "]"));
+  md += "\n|---|---|---|";
+  for (std::size_t k = 0; k < c.observables.size(); ++k)
+    md += "---|---|";
+  md += "\n";
+  std::vector<render::Curve> case_curves(c.observables.size());
+  for (std::size_t k = 0; k < c.observables.size(); ++k)
+    case_curves[k] = {
+        {}, {}, c.name + ": " + c.observables[k].name, colors[color++ % colors.size()], true, 2.0f};
+  for (const auto& d : done) {
+    const double speedup = ref ? ref->wall / d.wall : NAN;
+    md += fmt::format("| {}{} | {:.3g} | {} |", d.s->label, d.s->reference ? " *" : "", d.wall,
+                      std::isfinite(speedup) ? fmt::format("{:.2f}", speedup) : "-");
+    nlohmann::json row{{"case", c.name}, {"setting", d.s->label}, {"wall_s", d.wall}};
+    for (std::size_t k = 0; k < c.observables.size(); ++k) {
+      const auto& ob = c.observables[k];
+      const double truth = std::isfinite(ob.analytic) ? ob.analytic : ref ? ref->values[k] : NAN;
+      const double err = std::abs(d.values[k] - truth) / std::abs(truth);
+      const bool is_ref = d.s->reference && !std::isfinite(ob.analytic);
+      md += fmt::format(" {:.6g} | {} |", d.values[k],
+                        is_ref               ? "-"
+                        : std::isfinite(err) ? fmt::format("{:.2e}", err)
+                                             : "n/a");
+      row[ob.name] = {
+          {"value", std::isfinite(d.values[k]) ? nlohmann::json(d.values[k]) : nlohmann::json()},
+          {"error", std::isfinite(err) && !is_ref ? nlohmann::json(err) : nlohmann::json()}};
+      if (!is_ref && std::isfinite(err) && err > 0 && std::isfinite(d.wall)) {
+        case_curves[k].x.push_back(std::log10(d.wall));
+        case_curves[k].y.push_back(err);
+      }
+    }
+    md += "\n";
+    result.push_back(row);
+  }
+  for (auto& cc : case_curves)
+    if (!cc.x.empty()) curves.push_back(cc);
+}
+
+// The Pareto plot: relative error (log) against log10 of the wall time.
+void draw_pareto(const std::vector<render::Curve>& curves, const std::string& png) {
+  render::Canvas canvas(1100, 700);
+  render::ChartSpec chart{"Error against wall time, every case and setting",
+                          "log10(wall time [s])",
+                          "relative error",
+                          curves,
+                          true,
+                          true,
+                          {},
+                          {}};
+  // A log axis needs its range given (VTK autoscales it in log space wrongly).
+  double lo = 1e300, hi = 0;
+  for (const auto& c : curves)
+    for (double e : c.y) {
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+    }
+  if (hi > 0)
+    chart.y_range = std::array<double, 2>{std::pow(10.0, std::floor(std::log10(lo))),
+                                          std::pow(10.0, std::ceil(std::log10(hi)))};
+  render::draw_chart(canvas, chart);
+  canvas.write_png(png);
+}
+
+} // namespace
+
 nlohmann::json run_accuracy_study(const StudyOptions& o) {
-  const auto all = cases(o.quick);
   nlohmann::json result = nlohmann::json::array();
   std::string md = fmt::format("<!-- generated by `{}`: do not edit by hand -->\n", o.command_line);
   md += "# What accuracy costs in time\n\n";
@@ -149,114 +268,12 @@ nlohmann::json run_accuracy_study(const StudyOptions& o) {
         "Speed-up is the reference run's wall time over the setting's. heapflow offers no "
         "cheaper numerical mode than double precision, so none is listed.\n";
   std::vector<render::Curve> curves;
-  const std::array<std::array<unsigned char, 3>, 6> colors{{{31, 119, 180},
-                                                            {214, 39, 40},
-                                                            {44, 160, 44},
-                                                            {148, 103, 189},
-                                                            {255, 127, 14},
-                                                            {23, 190, 207}}};
   std::size_t color = 0;
-  for (const Case& c : all) {
-    struct Done {
-      const Setting* s;
-      double wall;
-      std::vector<double> values;
-    };
-    std::vector<Done> done;
-    for (const Setting& s : c.settings) {
-      std::string tag = s.label;
-      for (char& ch : tag)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      const std::string dir = (fs::path(o.out) / c.name / tag).string();
-      if (!fs::exists(fs::path(dir) / "summary.json")) {
-        fmt::print("study accuracy: {} at {}\n", c.name, s.label);
-        std::fflush(stdout);
-        RunOptions ro;
-        ro.scene = c.scene;
-        ro.out = dir;
-        ro.sets = c.base;
-        ro.sets.insert(ro.sets.end(), s.sets.begin(), s.sets.end());
-        ro.threads = o.threads;
-        ro.progress = false;
-        run_scene(ro);
-        if (c.analyze) analyze_dir(dir);
-      }
-      const auto summary = read_json(fs::path(dir) / "summary.json");
-      const auto analysis = read_json(fs::path(dir) / "analysis.json");
-      Done d{&s, summary.value("wall_seconds", NAN), {}};
-      for (const auto& ob : c.observables)
-        d.values.push_back(ob.read(summary, analysis));
-      done.push_back(d);
-    }
-    const Done* ref = nullptr;
-    for (const auto& d : done)
-      if (d.s->reference) ref = &d;
-    md += fmt::format("\n## {}\n\n| setting | wall s | speed-up |", c.name);
-    for (const auto& ob : c.observables)
-      md += fmt::format(" {} | error |", ob.name + (ob.unit.empty() ? "" : " [" + ob.unit + "]"));
-    md += "\n|---|---|---|";
-    for (std::size_t k = 0; k < c.observables.size(); ++k)
-      md += "---|---|";
-    md += "\n";
-    std::vector<render::Curve> case_curves(c.observables.size());
-    for (std::size_t k = 0; k < c.observables.size(); ++k)
-      case_curves[k] = {
-          {},   {},  c.name + ": " + c.observables[k].name, colors[color++ % colors.size()],
-          true, 2.0f};
-    for (const auto& d : done) {
-      const double speedup = ref ? ref->wall / d.wall : NAN;
-      md += fmt::format("| {}{} | {:.3g} | {} |", d.s->label, d.s->reference ? " *" : "", d.wall,
-                        std::isfinite(speedup) ? fmt::format("{:.2f}", speedup) : "-");
-      nlohmann::json row{{"case", c.name}, {"setting", d.s->label}, {"wall_s", d.wall}};
-      for (std::size_t k = 0; k < c.observables.size(); ++k) {
-        const auto& ob = c.observables[k];
-        const double truth = std::isfinite(ob.analytic) ? ob.analytic : ref ? ref->values[k] : NAN;
-        const double err = std::abs(d.values[k] - truth) / std::abs(truth);
-        const bool is_ref = d.s->reference && !std::isfinite(ob.analytic);
-        md += fmt::format(" {:.6g} | {} |", d.values[k],
-                          is_ref               ? "-"
-                          : std::isfinite(err) ? fmt::format("{:.2e}", err)
-                                               : "n/a");
-        row[ob.name] = {
-            {"value", std::isfinite(d.values[k]) ? nlohmann::json(d.values[k]) : nlohmann::json()},
-            {"error", std::isfinite(err) && !is_ref ? nlohmann::json(err) : nlohmann::json()}};
-        if (!is_ref && std::isfinite(err) && err > 0 && std::isfinite(d.wall)) {
-          case_curves[k].x.push_back(std::log10(d.wall));
-          case_curves[k].y.push_back(err);
-        }
-      }
-      md += "\n";
-      result.push_back(row);
-    }
-    for (auto& cc : case_curves)
-      if (!cc.x.empty()) curves.push_back(cc);
-  }
-  // The Pareto plot: relative error (log) against log10 of the wall time.
+  for (const Case& c : cases(o.quick))
+    report_case(c, run_case(c, o), md, result, curves, color);
   const fs::path doc(o.doc);
   const std::string png = (doc.parent_path() / "accuracy_pareto.png").string();
-  {
-    render::Canvas canvas(1100, 700);
-    render::ChartSpec chart{"Error against wall time, every case and setting",
-                            "log10(wall time [s])",
-                            "relative error",
-                            curves,
-                            true,
-                            true,
-                            {},
-                            {}};
-    // A log axis needs its range given (VTK autoscales it in log space wrongly).
-    double lo = 1e300, hi = 0;
-    for (const auto& c : curves)
-      for (double e : c.y) {
-        lo = std::min(lo, e);
-        hi = std::max(hi, e);
-      }
-    if (hi > 0)
-      chart.y_range = std::array<double, 2>{std::pow(10.0, std::floor(std::log10(lo))),
-                                            std::pow(10.0, std::ceil(std::log10(hi)))};
-    render::draw_chart(canvas, chart);
-    canvas.write_png(png);
-  }
+  draw_pareto(curves, png);
   md += fmt::format("\n![error against wall time]({})\n",
                     doc.parent_path().empty() ? png : fs::path(png).filename().string());
   fs::create_directories(doc.parent_path().empty() ? fs::path(".") : doc.parent_path());
