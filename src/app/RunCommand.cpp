@@ -84,9 +84,11 @@ struct Run {
 
   Simulation& sim() const { return *built.sim; }
   std::int64_t steps_of(double s) const { return steps_in(s, sim().dt()); }
+  CheckpointHeader base; // scene, sets and total, set once by open_run
   CheckpointHeader header() const {
-    return {std::filesystem::absolute(spec.file).string(), spec.text, o.sets, total,
-            sim().step_count()};
+    CheckpointHeader h = base;
+    h.step = sim().step_count();
+    return h;
   }
   void checkpoint() const {
     if (writer) writer->sync(sim().step_count()); // every frame the checkpoint counts is in run.h5
@@ -108,6 +110,7 @@ void open_run(Run& r) {
   r.spec = r.resume ? resumed_scene(*r.resume) : load_scene(o.scene, o.sets);
   r.built = build(r.spec);
   r.total = o.steps > 0 ? o.steps : r.built.derived.steps;
+  r.base = {std::filesystem::absolute(r.spec.file).string(), r.spec.text, o.sets, r.total, 0};
   r.observers = make_observers(r.spec, r.sim(), r.series);
   if (o.out.empty()) return;
   std::filesystem::create_directories(o.out);
