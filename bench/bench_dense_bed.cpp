@@ -34,7 +34,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // and side_walls = false keeps the floor only (the effect-selection table).
 std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantities& d,
                                      const ParticleStore& store, double length_x,
-                                     std::optional<TangentialKind> tangential = std::nullopt,
+                                     std::optional<std::string> tangential = std::nullopt,
                                      bool side_walls = true) {
   SimulationSetup setup;
   // Positions, velocities, radii and masses carry over (contact history does not).
@@ -55,15 +55,9 @@ std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantit
   setup.dt = d.dt;
   setup.skin = d.skin;
   setup.sort_every = spec.sort_every;
-  ContactParameters cp;
-  cp.k_n = spec.contact.k_n;
-  cp.zeta = damping_ratio_from_restitution(*spec.contact.restitution);
-  cp.mu = spec.contact.mu;
-  cp.k_t = spec.contact.k_t_ratio * spec.contact.k_n;
-  cp.tangential_damping_ratio = spec.contact.tangential_damping_ratio;
   ContactChoice choice = spec.contact.choice;
   if (tangential) choice.tangential = *tangential;
-  setup.contact = make_contact_pass(choice, cp, false, !setup.walls.empty());
+  setup.contact = make_contact_pass(choice, spec.contact.inputs, false, !setup.walls.empty());
   return std::make_unique<Simulation>(std::move(setup));
 }
 
@@ -236,14 +230,13 @@ int main(int argc, char** argv) {
   fmt::print("{:>44} {:>16}\n", "effects", "ns/particle-step");
   struct Effects {
     const char* name;
-    TangentialKind tangential;
+    std::string tangential;
     bool side_walls;
   };
-  for (const Effects e :
-       {Effects{"(a) normal force only (+ floor)", TangentialKind::none, false},
-        Effects{"(b) + linear_nohistory", TangentialKind::linear_nohistory, false},
-        Effects{"(c) + linear_history instead", TangentialKind::linear_history, false},
-        Effects{"(d) (c) + four side walls", TangentialKind::linear_history, true}}) {
+  for (const Effects& e : {Effects{"(a) normal force only (+ floor)", "none", false},
+                           Effects{"(b) + linear_nohistory", "linear_nohistory", false},
+                           Effects{"(c) + linear_history instead", "linear_history", false},
+                           Effects{"(d) (c) + four side walls", "linear_history", true}}) {
     auto run = with_law(spec, bench.derived, sim->particles(), 0.04, e.tangential, e.side_walls);
     const double wall = time_steps(*run, steps, 2);
     fmt::print("{:>44} {:>16.1f}\n", e.name, wall / (static_cast<double>(n) * steps) * 1e9);

@@ -143,15 +143,13 @@ std::unique_ptr<Simulation> make_scene(const std::string& scene, const std::vect
   setup.dt = 5e-7;
   setup.skin = 1.5e-4;
   ContactChoice choice;
-  choice.damping = DampingKind::mass_scaled;
-  choice.tangential = TangentialKind::linear_history;
-  ContactParameters cp;
-  cp.k_n = 1e4;
-  cp.gamma_n = 69219.84;
-  cp.k_t = 2.0 / 7.0 * cp.k_n;
-  cp.tangential_damping_ratio = 0.5;
-  cp.mu = 0.5;
-  setup.contact = make_contact_pass(choice, cp, setup.box.any(), true);
+  choice.damping = "mass_scaled";
+  choice.tangential = "linear_history";
+  ContactInputs in = contact_defaults(); // k_t = 2/7 k_n, c_t = 0.5 c_n
+  in.set("k_n", 1e4);
+  in.set("gamma_n", 69219.84);
+  in.set("mu", 0.5);
+  setup.contact = make_contact_pass(choice, in, setup.box.any(), true);
   return std::make_unique<Simulation>(std::move(setup));
 }
 

@@ -17,9 +17,10 @@ heapflow_module(neighbor
   SOURCES neighbor/CellGrid.cpp neighbor/NeighborList.cpp
   DEPS hf_core)
 heapflow_module(contact
-  SOURCES contact/Restitution.cpp contact/Registry.cpp contact/RegistryNoTangential.cpp
-          contact/RegistryCoulombViscous.cpp contact/RegistryCundallStrack.cpp
+  SOURCES contact/Restitution.cpp contact/Registry.cpp
   DEPS hf_neighbor)
+include(contact/Models.cmake)
+heapflow_contact_models(hf_contact) # one pass source per tangential model
 heapflow_module(boundary
   SOURCES boundary/Walls.cpp boundary/Hopper.cpp boundary/HopperSurface.cpp boundary/Outlet.cpp boundary/RoughBase.cpp
   DEPS hf_contact)
@@ -30,7 +31,7 @@ heapflow_module(sim
   SOURCES sim/Simulation.cpp
   DEPS hf_integrate)
 heapflow_module(scene
-  SOURCES scene/SceneLoader.cpp scene/TomlReader.cpp scene/Build.cpp scene/BuildChannel.cpp
+  SOURCES scene/SceneLoader.cpp scene/ContactReader.cpp scene/ContactDoc.cpp scene/TomlReader.cpp scene/Build.cpp scene/BuildChannel.cpp
           scene/Overrides.cpp
   DEPS hf_sim
   PUBLIC_LIBS tomlplusplus::tomlplusplus)

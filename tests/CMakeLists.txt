@@ -30,6 +30,10 @@ endfunction()
 heapflow_test(contact_tests 1 LIBS hf_contact
               SOURCES unit/RestitutionTest.cpp unit/RowTestTest.cpp unit/PairGatherTest.cpp
                       unit/NeighborListTest.cpp unit/CoreShareTest.cpp)
+# The contact models' tests: every file in tests/contact, so that a new
+# model's test needs no edit here (docs/adding-a-contact-model.md).
+file(GLOB contact_model_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/contact/*.cpp)
+heapflow_test(contact_model_tests 1 LIBS hf_app SOURCES ${contact_model_tests})
 heapflow_test(analysis_tests 1 LIBS hf_analysis
               SOURCES analysis/GrowthFitTest.cpp analysis/WaveSpeedsTest.cpp
                       analysis/BootstrapTest.cpp)

@@ -7,14 +7,18 @@
 #include "app/SeriesCommand.hpp"
 #include "app/Summary.hpp"
 #include "core/Error.hpp"
+#include "io/AtomicFile.hpp"
 #include "io/RunReader.hpp"
 #include "scene/Build.hpp"
+#include "scene/ContactDoc.hpp"
 
 #include <fmt/core.h>
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 namespace hf {
 namespace {
@@ -160,6 +164,27 @@ void add_inspect_commands(Cli& cli) {
       ->check(CLI::PositiveNumber);
   cli.handlers.emplace_back(series_cmd, [series] {
     std::cout << series_table(series->dir, series->names, series->every);
+  });
+
+  auto models_update = std::make_shared<std::string>();
+  auto* models = cli.app.add_subcommand(
+      "models", "Print the contact models and their scene keys (docs/scene-format.md's tables, "
+                "from each model's declaration)");
+  models
+      ->add_option("--update", *models_update,
+                   "Rewrite those tables in FILE (between its contact-models markers)")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
+  cli.handlers.emplace_back(models, [models_update] {
+    if (models_update->empty()) {
+      std::cout << contact_tables_markdown() << "\nmaterial keys:\n" << material_keys_markdown();
+      return;
+    }
+    std::ifstream in(*models_update);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string updated = with_contact_tables(text.str());
+    write_file_atomically(*models_update, updated, "the contact tables");
   });
 
   auto recover_dir = std::make_shared<std::string>();

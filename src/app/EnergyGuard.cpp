@@ -6,7 +6,8 @@
 
 namespace hf {
 
-EnergyBalance energy_balance(const Simulation& sim, double k_n) {
+EnergyBalance energy_balance(const Simulation& sim) {
+  const ContactPass& law = sim.contact();
   const ParticleStore& s = sim.particles();
   const Vec3& g = sim.gravity();
   EnergyBalance e;
@@ -19,7 +20,7 @@ EnergyBalance energy_balance(const Simulation& sim, double k_n) {
       const double gap = (s.x[i] - w.point.x()) * w.normal.x() +
                          (s.y[i] - w.point.y()) * w.normal.y() +
                          (s.z[i] - w.point.z()) * w.normal.z() - s.radius[i];
-      if (gap < 0) e.elastic += 0.5 * k_n * gap * gap;
+      if (gap < 0) e.elastic += law.elastic_energy(-gap, s.radius[i]);
     }
   }
   const PairList& pl = sim.pairs();
@@ -32,13 +33,15 @@ EnergyBalance energy_balance(const Simulation& sim, double k_n) {
       if (box.periodic_x) dx -= box.length_x() * std::round(dx / box.length_x());
       if (box.periodic_y) dy -= box.length_y() * std::round(dy / box.length_y());
       const double overlap = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (overlap > 0) e.elastic += 0.5 * k_n * overlap * overlap;
+      if (overlap > 0)
+        e.elastic +=
+            law.elastic_energy(overlap, s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]));
     }
   return e;
 }
 
 std::optional<std::string> EnergyGuard::check(const Simulation& sim) {
-  const EnergyBalance e = energy_balance(sim, m_k_n);
+  const EnergyBalance e = energy_balance(sim);
   const double total = e.total();
   m_kinetic_max = std::max(m_kinetic_max, e.kinetic);
   if (!m_started || total < m_lowest) {

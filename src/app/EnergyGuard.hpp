@@ -2,7 +2,8 @@
 // The divergence guard (issue: hard cases stay numerically sound). In a
 // scene that only dissipates (no hopper or outlet adds or removes energy),
 // the total energy E = kinetic (translation + rotation) + gravitational +
-// normal elastic (k_n delta^2 / 2 per pair and wall contact) cannot rise.
+// normal elastic (the normal law's energy at each pair's and wall contact's
+// overlap: k_n delta^2 / 2 for Hooke) cannot rise.
 // A rise beyond `tolerance` times the largest kinetic energy seen so far
 // means the time step does not resolve the contacts: the run stops with a
 // message rather than finishing with wrong numbers. It is on when a scene
@@ -21,17 +22,18 @@ struct EnergyBalance {
   double total() const { return kinetic + gravitational + elastic; }
 };
 
-// k_n [N/m]: the Hooke stiffness of pairs and walls.
-EnergyBalance energy_balance(const Simulation& sim, double k_n);
+// The elastic part from the simulation's own contact law.
+EnergyBalance energy_balance(const Simulation& sim);
 
 class EnergyGuard {
 public:
-  EnergyGuard(double k_n, double tolerance) : m_k_n(k_n), m_tolerance(tolerance) {}
+  EnergyGuard(const ContactPass& law, double tolerance) : m_law(law), m_tolerance(tolerance) {}
   // Returns a message when the energy rose too far since its lowest value.
   std::optional<std::string> check(const Simulation& sim);
 
 private:
-  double m_k_n, m_tolerance;
+  const ContactPass& m_law;
+  double m_tolerance;
   double m_lowest = 0, m_kinetic_max = 0;
   std::int64_t m_lowest_step = 0;
   bool m_started = false;

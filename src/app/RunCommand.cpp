@@ -268,7 +268,7 @@ nlohmann::json run_scene(const RunOptions& options) {
   GoodState good(r);
   std::optional<EnergyGuard> guard;
   if ((r.spec.time_step.allow_coarse_dt || r.spec.energy_guard) && sim.boundaries().empty())
-    guard.emplace(r.spec.contact.k_n, 1e-3);
+    guard.emplace(r.sim().contact(), 1e-3);
   Progress progress(r.total, sim.dt(), r.o.progress, r.start_step);
   const auto start = std::chrono::steady_clock::now();
 
@@ -352,6 +352,32 @@ nlohmann::json scene_geometry(const SceneSpec& spec, const Simulation& sim) {
     g["channel"] = {{"length_m", spec.channel->length}, {"width_m", spec.channel->width}};
   return g;
 }
+// The chosen model of each role (contact/Registry.hpp).
+nlohmann::json contact_models_json(const ContactChoice& c) {
+  return {{"normal", c.normal},
+          {"clip_normal", c.clip_normal},
+          {"damping", c.damping},
+          {"tangential", c.tangential},
+          {"rolling", c.rolling}};
+}
+
+// The parameters the chosen models declare, with their units: [contact]
+// keys, then the material keys (one value for the scene).
+nlohmann::json contact_parameters_json(const SceneSpec& spec) {
+  const ContactChoice& c = spec.contact.choice;
+  nlohmann::json out = nlohmann::json::array();
+  for (const ModelInfo* m : {find_contact_model(Role::normal, c.normal, c.clip_normal),
+                             find_contact_model(Role::damping, c.damping),
+                             find_contact_model(Role::tangential, c.tangential),
+                             find_contact_model(Role::rolling, c.rolling)})
+    for (const ParamDecl& p : m->params) {
+      const auto& values =
+          p.scope == Scope::contact ? spec.contact.inputs.values : spec.materials[0].values;
+      out.push_back({{"key", p.key}, {"value", values.find(p.key)->second}, {"unit", p.unit}});
+    }
+  return out;
+}
+
 } // namespace
 
 nlohmann::json scene_info(const SceneSpec& spec, const BuiltScene& built) {
@@ -365,13 +391,10 @@ nlohmann::json scene_info(const SceneSpec& spec, const BuiltScene& built) {
   j["walls"] = built.sim->walls().size();
   j["geometry"] = scene_geometry(spec, *built.sim);
   j["contact_law"] = built.sim->contact().law_name();
-  j["k_n_n_per_m"] = spec.contact.k_n;
-  if (spec.contact.restitution) {
-    j["restitution"] = *spec.contact.restitution;
-    j["damping_ratio"] = d.zeta;
-  } else {
-    j["gamma_n_per_s"] = d.gamma_n;
-  }
+  j["contact_models"] = contact_models_json(spec.contact.choice);
+  j["contact_parameters"] = contact_parameters_json(spec);
+  for (const auto& [key, value] : built.sim->contact().derived_parameters())
+    j["contact_derived"][key] = value;
   j["m_eff_pair_min_kg"] = d.m_eff_pair_min;
   j["m_eff_wall_min_kg"] = d.m_eff_wall_min;
   j["stiffest_contact"] = {
@@ -402,14 +425,18 @@ std::string format_info(const nlohmann::json& j) {
                   j["scene"].get<std::string>(), j["particles"].get<std::size_t>(),
                   j["frozen"].get<std::size_t>(), j["radius_min_m"].get<double>(),
                   j["radius_max_m"].get<double>(), j["walls"].get<std::size_t>());
-  out += fmt::format("contact law: {}; k_n = {:.6g} N/m", j["contact_law"].get<std::string>(),
-                     j["k_n_n_per_m"].get<double>());
-  if (j.contains("restitution"))
-    out += fmt::format(", e = {:.6g} -> damping ratio {:.6g}\n", j["restitution"].get<double>(),
-                       j["damping_ratio"].get<double>());
-  else
-    out += fmt::format(", gamma_n = {:.6g} 1/s (c_n = gamma_n m*)\n",
-                       j["gamma_n_per_s"].get<double>());
+  out += fmt::format("contact law: {}", j["contact_law"].get<std::string>());
+  const char* sep = "; ";
+  for (const auto& p : j["contact_parameters"]) {
+    const std::string unit = p["unit"].get<std::string>();
+    out += fmt::format("{}{} = {:.6g}{}", sep, p["key"].get<std::string>(),
+                       p["value"].get<double>(), unit == "-" ? "" : " " + unit);
+    sep = ", ";
+  }
+  if (j.contains("contact_derived"))
+    for (const auto& [key, value] : j["contact_derived"].items())
+      out += fmt::format(" -> {} {:.6g}", key, value.get<double>());
+  out += "\n";
   const auto& sc = j["stiffest_contact"];
   out += fmt::format(
       "effective masses: smallest pair {:.6g} kg, smallest on a wall/frozen grain {:.6g} kg\n",

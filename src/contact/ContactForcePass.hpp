@@ -57,6 +57,15 @@ public:
     return out;
   }
   bool produces_torque() const override { return Law::produces_torque; }
+  ContactTime collision_time(const ContactPair& c) const override {
+    return Law::collision_time(m_params, c);
+  }
+  std::vector<std::pair<std::string, double>> derived_parameters() const override {
+    return Law::derived(m_params);
+  }
+  double elastic_energy(double delta, double r_eff) const override {
+    return Law::NormalModel::energy(m_params.normal, delta, r_eff);
+  }
   int history_per_contact() const override { return H; }
   std::size_t history_bytes() const override {
     return (m_pair_history.capacity() + m_wall_history.capacity()) * sizeof(double);
@@ -414,11 +423,11 @@ private:
         g.vty = vry - g.vn * ny + (nz * sx - nx * sz);
         g.vtz = vrz - g.vn * nz + (nx * sy - ny * sx);
       }
+      if constexpr (Law::needs_r_eff) g.r_eff = ri;
       if constexpr (Law::has_rolling) {
         g.wrx = s.wx[i];
         g.wry = s.wy[i];
         g.wrz = s.wz[i];
-        g.r_eff = ri;
         g.inv_inertia_sum = s.inv_inertia[i];
       }
       ContactForce f;

@@ -3,10 +3,13 @@
 // (ARCHITECTURE.md, "Only the named effects run"). A role whose model is
 // disabled costs nothing: its code is removed by `if constexpr`.
 #include "contact/ContactGeom.hpp"
+#include "contact/ModelDecl.hpp"
 #include "contact/rolling/RollingNone.hpp"
 
 #include <algorithm>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace hf {
 
@@ -27,10 +30,42 @@ struct ContactLaw {
   static constexpr bool has_tangential = Tangential::enabled;
   static constexpr bool has_rolling = Rolling::enabled;
   static constexpr bool produces_torque = Tangential::enabled || Rolling::enabled;
+  // The geometry the pass loads for the law (ContactGeom's optional members),
+  // as the roles declare it (contact/ModelDecl.hpp).
+  static constexpr bool needs_r_eff = model_info<Normal>().needs_r_eff ||
+                                      model_info<Tangential>().needs_r_eff ||
+                                      model_info<Rolling>().needs_r_eff;
+  static constexpr bool needs_rotation = model_info<Rolling>().needs_rotation;
 
   static std::string name() {
-    return std::string(Normal::name) + " + " + Damping::name + " + " + Tangential::name +
+    return std::string(Normal::name) + (Normal::clips ? "(clipped)" : "") + " + " + Damping::name +
+           " + " + Tangential::name +
            (Rolling::enabled ? std::string(" + ") + Rolling::name : std::string());
+  }
+
+  // The scene's numbers, into each role's parameters.
+  static Params make(const ContactInputs& in) {
+    return {Normal::make(in), Damping::template make<Normal>(in),
+            Tangential::template make<Normal>(in), Rolling::template make<Normal>(in)};
+  }
+
+  // Numbers the law derives from the scene's (e -> damping ratio), by name.
+  static std::vector<std::pair<std::string, double>> derived(const Params& p) {
+    if constexpr (requires { Damping::derived(p.damping); }) {
+      const auto [key, value] = Damping::derived(p.damping);
+      return {{key, value}};
+    }
+    return {};
+  }
+
+  // The collision time of a contact of reduced mass m* and radius R* (the
+  // time step comes from it), as the normal law gives it, with the damping
+  // coefficient at first touch.
+  static ContactTime collision_time(const Params& p, const ContactPair& c) {
+    ContactGeom g{};
+    g.m_eff = c.m_eff;
+    g.r_eff = c.r_eff;
+    return Normal::collision_time(p.normal, c, Damping::coefficient(g, p.damping));
   }
 
   // Force on i for one contact in overlap. history points at history_size

@@ -2,6 +2,7 @@
 // The interface the simulation sees: one virtual call per pass per step, none
 // per contact. Implementations are ContactForcePass<Law, ...> instantiations
 // chosen once by the registry.
+#include "contact/ModelDecl.hpp"
 #include "core/ParticleStore.hpp"
 #include "core/PeriodicBox.hpp"
 #include "core/Plane.hpp"
@@ -12,6 +13,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hf {
@@ -49,6 +51,13 @@ public:
   virtual std::string law_name() const = 0;
   virtual std::vector<std::string> passes() const = 0;
   virtual bool produces_torque() const = 0;
+  // The law's collision time for a contact of reduced mass m* [kg] and radius
+  // R* [m] (the time step comes from it), and its elastic energy [J] at
+  // overlap delta [m] (the energy guard, app/EnergyGuard.hpp).
+  virtual ContactTime collision_time(const ContactPair& c) const = 0;
+  virtual double elastic_energy(double delta, double r_eff) const = 0;
+  // What the law derived from the scene's numbers (e -> damping ratio), by name.
+  virtual std::vector<std::pair<std::string, double>> derived_parameters() const = 0;
   virtual int history_per_contact() const = 0; // doubles per contact, 0 if none
   virtual std::size_t history_bytes() const = 0;
   virtual std::size_t buffer_bytes() const = 0;

@@ -52,8 +52,11 @@ template <class Law> struct PairBlock {
     if constexpr (Law::has_tangential)
       for (auto* a : {&sx, &sy, &sz, &gx, &gy, &gz, &delta})
         a->resize(lanes);
+    if constexpr (Law::needs_r_eff)
+      for (auto* a : {&r_lo, &r_hi})
+        a->resize(lanes);
     if constexpr (Law::has_rolling)
-      for (auto* a : {&wrx, &wry, &wrz, &r_lo, &r_hi, &inv_inertia_sum, &rx, &ry, &rz})
+      for (auto* a : {&wrx, &wry, &wrz, &inv_inertia_sum, &rx, &ry, &rz})
         a->resize(lanes);
     for (auto& a : history)
       a.resize(lanes);
@@ -71,7 +74,7 @@ template <class Law> struct PairBlock {
   std::vector<double> sx, sy, sz;             // R_lo w_lo + R_hi w_hi [m/s], tangential role only
   std::vector<double> inv_mass_sum;           // 1/m_lo + 1/m_hi [1/kg]
   std::vector<double> wrx, wry, wrz;          // w_lo - w_hi [rad/s], rolling role only
-  std::vector<double> r_lo, r_hi;             // radii [m], rolling role only
+  std::vector<double> r_lo, r_hi;             // radii [m], laws that read R* only
   std::vector<double> inv_inertia_sum;        // 1/I_lo + 1/I_hi [1/(kg m^2)], rolling role only
   std::vector<double> history[H > 0 ? H : 1]; // in and out
   // Stage 2 outputs: force on lo [N], n x F_t [N], overlap [m], rolling torque on lo [N m].
@@ -146,11 +149,11 @@ void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& pa
       g.vty = vry[c] - g.vn * g.ny + (g.nz * sx[c] - g.nx * sz[c]);
       g.vtz = vrz[c] - g.vn * g.nz + (g.nx * sy[c] - g.ny * sx[c]);
     }
+    if constexpr (Law::needs_r_eff) g.r_eff = rlo[c] * rhi[c] / (rlo[c] + rhi[c]);
     if constexpr (Law::has_rolling) {
       g.wrx = wrx[c];
       g.wry = wry[c];
       g.wrz = wrz[c];
-      g.r_eff = rlo[c] * rhi[c] / (rlo[c] + rhi[c]);
       g.inv_inertia_sum = iis[c];
     }
     double h[H > 0 ? H : 1];

@@ -47,12 +47,14 @@ inline void gather_contact(const GrainPos* __restrict pos, const GrainMotion* __
     b.sy[c] = pi.r * gi.wy + pj.r * gj.wy;
     b.sz[c] = pi.r * gi.wz + pj.r * gj.wz;
   }
+  if constexpr (Law::needs_r_eff) {
+    b.r_lo[c] = pi.r;
+    b.r_hi[c] = pj.r;
+  }
   if constexpr (Law::has_rolling) {
     b.wrx[c] = gi.wx - gj.wx;
     b.wry[c] = gi.wy - gj.wy;
     b.wrz[c] = gi.wz - gj.wz;
-    b.r_lo[c] = pi.r;
-    b.r_hi[c] = pj.r;
     b.inv_inertia_sum[c] = gi.inv_i + gj.inv_i;
   }
   if constexpr (H > 0)
@@ -134,6 +136,11 @@ inline void gather_four(const GrainPos* __restrict pos, const GrainMotion* __res
     _mm256_storeu_pd(b.sy + c, r1.surface);
     _mm256_storeu_pd(b.sz + c, r2.surface);
   }
+  if constexpr (Law::needs_r_eff)
+    for (int l = 0; l < 4; ++l) {
+      b.r_lo[c + l] = pos[b.lo[c + l]].r;
+      b.r_hi[c + l] = pos[b.hi[c + l]].r;
+    }
   if constexpr (H > 0)
     for (int l = 0; l < 4; ++l)
       for (int q = 0; q < H; ++q)

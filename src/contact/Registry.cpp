@@ -1,52 +1,75 @@
 #include "contact/Registry.hpp"
 
 #include "contact/PairKernel.hpp"
+#include "contact_models/ContactModels.hpp"
 
-#include <cmath>
+#include <array>
+#include <stdexcept>
 
 namespace hf {
+namespace {
 
-double normal_damping(const ContactChoice& c, const ContactParameters& p, double m_eff) {
-  return c.damping == DampingKind::restitution ? 2.0 * p.zeta * std::sqrt(p.k_n * m_eff)
-                                               : p.gamma_n * m_eff;
+using namespace registry_detail;
+
+template <class... M> constexpr std::array<ModelInfo, sizeof...(M)> infos(ModelList<M...>) {
+  return {model_info<M>()...};
+}
+constexpr auto kNormal = infos(NormalModels{});
+constexpr auto kDamping = infos(DampingModels{});
+constexpr auto kTangential = infos(TangentialModels{});
+constexpr auto kRolling = infos(RollingModels{});
+
+} // namespace
+
+std::span<const ModelInfo> contact_models(Role role) {
+  switch (role) {
+  case Role::normal:
+    return kNormal;
+  case Role::damping:
+    return kDamping;
+  case Role::tangential:
+    return kTangential;
+  case Role::rolling:
+    return kRolling;
+  }
+  return {};
+}
+
+const ModelInfo* find_contact_model(Role role, std::string_view keyword, bool clips) {
+  for (const ModelInfo& m : contact_models(role))
+    if (keyword == m.keyword && (role != Role::normal || m.clips == clips)) return &m;
+  return nullptr;
+}
+
+const char* role_key(Role role) {
+  constexpr const char* keys[] = {"normal", "damping", "tangential", "rolling"};
+  return keys[static_cast<int>(role)];
+}
+
+ContactInputs contact_defaults() {
+  ContactInputs in;
+  for (Role role : {Role::normal, Role::damping, Role::tangential, Role::rolling})
+    for (const ModelInfo& m : contact_models(role))
+      for (const ParamDecl& p : m.params)
+        if (!p.required) in.set(p.key, p.default_value);
+  return in;
 }
 
 std::unique_ptr<ContactPass> make_contact_pass(const ContactChoice& choice,
-                                               const ContactParameters& params, bool periodic,
+                                               const ContactInputs& inputs, bool periodic,
                                                bool walls) {
-  switch (choice.tangential) {
-  case TangentialKind::none:
-    return make_pass_no_tangential(choice, params, periodic, walls);
-  case TangentialKind::linear_nohistory:
-    return make_pass_coulomb_viscous(choice, params, periodic, walls);
-  case TangentialKind::linear_history:
-    return make_pass_cundall_strack(choice, params, periodic, walls);
-  }
-  return nullptr;
+  PassPtr pass = first_of(TangentialModels{}, [&]<class T>() -> PassPtr {
+    return choice.tangential == T::name ? make_pass<T>(choice, inputs, periodic, walls) : nullptr;
+  });
+  if (!pass)
+    throw std::logic_error("contact: no registered law combines normal = " + choice.normal +
+                           ", damping = " + choice.damping + ", tangential = " + choice.tangential +
+                           ", rolling = " + choice.rolling);
+  return pass;
 }
 
 std::string pair_kernel_name() {
   return PairKernel::name;
-}
-
-std::string to_string(DampingKind k) {
-  return k == DampingKind::restitution ? "restitution" : "mass_scaled";
-}
-std::string to_string(TangentialKind k) {
-  switch (k) {
-  case TangentialKind::none:
-    return "none";
-  case TangentialKind::linear_nohistory:
-    return "linear_nohistory";
-  case TangentialKind::linear_history:
-    return "linear_history";
-  }
-  return "?";
-}
-std::string to_string(RollingKind k) {
-  return k == RollingKind::none              ? "none"
-         : k == RollingKind::constant_torque ? "constant_torque"
-                                             : "spring_dashpot";
 }
 
 } // namespace hf

@@ -1,57 +1,47 @@
 #pragma once
-// Scene keywords -> one instantiated ContactForcePass, chosen once at build time.
+// Scene keywords -> one instantiated ContactForcePass, chosen once at build
+// time. The models are those whose headers register themselves
+// (HF_CONTACT_MODEL, contact/ModelDecl.hpp); CMake lists them per role.
 #include "contact/ContactPass.hpp"
+#include "contact/ModelDecl.hpp"
 
 #include <memory>
+#include <span>
 #include <string>
-#include <vector>
+#include <string_view>
 
 namespace hf {
 
-enum class DampingKind { restitution, mass_scaled };
-enum class TangentialKind { none, linear_nohistory, linear_history };
-enum class RollingKind { none, constant_torque, spring_dashpot };
-
+// The chosen model of each role, by its keyword; the normal model also by
+// whether it clips the total force at zero (contact.clip_normal).
 struct ContactChoice {
+  std::string normal = "hooke";
   bool clip_normal = false;
-  DampingKind damping = DampingKind::restitution;
-  TangentialKind tangential = TangentialKind::none;
-  RollingKind rolling = RollingKind::none;
+  std::string damping = "restitution";
+  std::string tangential = "none";
+  std::string rolling = "none";
 };
 
-// Resolved SI parameters of the one contact law a scene uses.
-struct ContactParameters {
-  double k_n = 0;                        // normal stiffness [N/m]
-  double zeta = 0;                       // damping ratio, restitution damping [-]
-  double gamma_n = 0;                    // mass-scaled damping, c_n = gamma_n m* [1/s]
-  double mu = 0;                         // friction coefficient [-]
-  double k_t = 0;                        // tangential stiffness [N/m], linear_history
-  double tangential_damping_ratio = 0.5; // c_t / c_n [-]
-  double mu_r = 0;                       // rolling friction coefficient [-], any rolling model
-  double rolling_damping_ratio = 0.3;    // eta_r [-], spring_dashpot
-};
+// Every registered model of a role, in registration order.
+std::span<const ModelInfo> contact_models(Role role);
+// The model of `role` called `keyword` (and, for a normal model, clipping or
+// not), or null.
+const ModelInfo* find_contact_model(Role role, std::string_view keyword, bool clips = false);
+const char* role_key(Role role); // "normal", "damping", "tangential", "rolling"
 
-// Normal damping coefficient c_n [kg/s] for a contact of reduced mass m_eff.
-double normal_damping(const ContactChoice& c, const ContactParameters& p, double m_eff);
+// Every declared [contact] key with a default, at its default: what a
+// program that builds a law without a scene starts from (tests, benches).
+ContactInputs contact_defaults();
 
+// The pass for a choice the loader validated (a choice no registered model
+// combination serves throws std::logic_error). The inputs hold every
+// parameter the chosen models declare.
 std::unique_ptr<ContactPass> make_contact_pass(const ContactChoice& choice,
-                                               const ContactParameters& params, bool periodic,
+                                               const ContactInputs& inputs, bool periodic,
                                                bool walls);
-
-// Per tangential model (one translation unit each, so they compile in parallel).
-std::unique_ptr<ContactPass> make_pass_no_tangential(const ContactChoice&, const ContactParameters&,
-                                                     bool, bool);
-std::unique_ptr<ContactPass> make_pass_coulomb_viscous(const ContactChoice&,
-                                                       const ContactParameters&, bool, bool);
-std::unique_ptr<ContactPass> make_pass_cundall_strack(const ContactChoice&,
-                                                      const ContactParameters&, bool, bool);
 
 // The pair pass's kernel in this build: "avx512", "avx2" or "scalar"
 // (contact/PairKernel.hpp; the results are the same with any).
 std::string pair_kernel_name();
-
-std::string to_string(DampingKind k);
-std::string to_string(TangentialKind k);
-std::string to_string(RollingKind k);
 
 } // namespace hf

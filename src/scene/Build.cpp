@@ -185,63 +185,67 @@ double radius_range(const SceneSpec& s, const ParticleStore& store, DerivedQuant
   return s.hopper ? s.hopper->radius : r_sum / static_cast<double>(store.size());
 }
 
-// The contact law's SI parameters; e -> damping ratio by the normal law's
-// own conversion (contact/Restitution.hpp).
-ContactParameters contact_parameters(const SceneSpec& s, DerivedQuantities& d) {
-  const ContactSpec& cs = s.contact;
-  ContactParameters cp;
-  cp.k_n = cs.k_n;
-  cp.mu = cs.mu;
-  cp.k_t = cs.k_t_ratio * cs.k_n;
-  cp.tangential_damping_ratio = cs.tangential_damping_ratio;
-  cp.mu_r = cs.mu_rolling;
-  cp.rolling_damping_ratio = cs.rolling_damping_ratio;
-  if (cs.choice.damping != DampingKind::restitution) {
-    cp.gamma_n = *cs.gamma_n;
-    d.gamma_n = cp.gamma_n;
-    return cp;
-  }
-  const double e = *cs.restitution;
-  if (cs.choice.clip_normal) {
-    if (e < clipped_restitution_min())
-      throw InputError(fmt::format(
-          "{}: contact.restitution: {} is below {:.4f}, the lowest e the clipped law reaches "
-          "while underdamped",
-          s.file, e, clipped_restitution_min()));
-    cp.zeta = clipped_damping_ratio_from_restitution(e);
-  } else {
-    cp.zeta = damping_ratio_from_restitution(e);
-  }
-  d.zeta = cp.zeta;
-  return cp;
+// The inputs of the contact models: the [contact] keys, and each material
+// key the chosen models declare, one value for the scene. Per-pair moduli
+// are not implemented: the materials must agree on those keys (walls count
+// as the grains' material).
+ContactInputs contact_inputs(const SceneSpec& s) {
+  ContactInputs in = s.contact.inputs;
+  for (std::size_t k = 0; k < s.materials.size(); ++k)
+    for (const auto& [key, value] : s.materials[k].values) {
+      const auto it = in.values.find(key);
+      if (it == in.values.end()) {
+        in.set(key, value);
+      } else if (it->second != value) {
+        throw InputError(fmt::format(
+            "{}: materials[{}].{}: {:.6g} differs from the {:.6g} of materials[0]: the contact "
+            "law takes one value for the scene (per-pair values are not implemented)",
+            s.file, k, key, value, it->second));
+      }
+    }
+  return in;
 }
 
-// The reduced masses [kg] a contact can have at its stiffest: the two
-// lightest free grains (the hopper's lightest counting twice) and the
-// lightest on a wall or frozen grain.
-std::vector<double> stiffest_masses(const SceneSpec& s, const ParticleStore& store, bool walls,
-                                    DerivedQuantities& d) {
-  std::vector<double> free_masses;
+// The contact pass, its parameters from the models' declarations; a model's
+// InputError (an e the law cannot reach) is given the scene's file.
+std::unique_ptr<ContactPass> contact_pass(const SceneSpec& s, bool walls) {
+  try {
+    return make_contact_pass(s.contact.choice, contact_inputs(s), s.periodic_x || s.periodic_y,
+                             walls);
+  } catch (const InputError& e) {
+    if (std::string_view(e.what()).starts_with(s.file)) throw;
+    throw InputError(fmt::format("{}: {}", s.file, e.what()));
+  }
+}
+
+// The contacts [m*, R*] a scene can have at their stiffest: the two lightest
+// free grains (the hopper's lightest counting twice) and the lightest on a
+// wall or frozen grain.
+std::vector<ContactPair> stiffest_contacts(const SceneSpec& s, const ParticleStore& store,
+                                           bool walls, DerivedQuantities& d) {
+  std::vector<std::pair<double, double>> free; // [kg], [m]
   for (std::size_t i = 0; i < store.size(); ++i)
-    if (store.state[i] == ParticleState::free) free_masses.push_back(store.mass[i]);
+    if (store.state[i] == ParticleState::free) free.emplace_back(store.mass[i], store.radius[i]);
   if (s.hopper) {
     const double r = hopper_radius_range(s).first;
     const double rho_h =
         s.materials[material_index(s, s.hopper->material, s.hopper->where, "hopper.material")]
             .density;
     const double m = 4.0 / 3.0 * std::numbers::pi * r * r * r * rho_h;
-    free_masses.push_back(m);
-    free_masses.push_back(m);
+    free.emplace_back(m, r);
+    free.emplace_back(m, r);
   }
-  std::sort(free_masses.begin(), free_masses.end());
-  std::vector<double> candidates;
-  if (free_masses.size() >= 2) {
-    d.m_eff_pair_min = free_masses[0] * free_masses[1] / (free_masses[0] + free_masses[1]);
-    candidates.push_back(d.m_eff_pair_min);
+  std::sort(free.begin(), free.end());
+  std::vector<ContactPair> candidates;
+  if (free.size() >= 2) {
+    const auto [m0, r0] = free[0];
+    const auto [m1, r1] = free[1];
+    d.m_eff_pair_min = m0 * m1 / (m0 + m1);
+    candidates.push_back({d.m_eff_pair_min, r0 * r1 / (r0 + r1)});
   }
-  if (!free_masses.empty() && (walls || d.frozen > 0)) {
-    d.m_eff_wall_min = free_masses[0];
-    candidates.push_back(d.m_eff_wall_min);
+  if (!free.empty() && (walls || d.frozen > 0)) {
+    d.m_eff_wall_min = free[0].first;
+    candidates.push_back({free[0].first, free[0].second});
   }
   if (candidates.empty())
     throw InputError(fmt::format("{}: particles: the scene has no contact that can happen (it "
@@ -250,23 +254,24 @@ std::vector<double> stiffest_masses(const SceneSpec& s, const ParticleStore& sto
   return candidates;
 }
 
-// Collision time t_c [s] of the stiffest contact, and the time step from it.
-void collision_time_and_step(const SceneSpec& s, const ContactParameters& cp,
-                             const std::vector<double>& masses, DerivedQuantities& d) {
-  const ContactSpec& cs = s.contact;
+// Collision time t_c [s] of the stiffest contact, as the normal law gives it,
+// and the time step from it.
+void collision_time_and_step(const SceneSpec& s, const ContactPass& pass,
+                             const std::vector<ContactPair>& contacts, DerivedQuantities& d) {
   d.t_c = std::numeric_limits<double>::infinity();
-  for (double m : masses) {
-    const double c = normal_damping(cs.choice, cp, m);
-    const double eta = c / (2.0 * m);
-    if (eta * eta >= cs.k_n / m)
-      throw InputError(fmt::format("{}: contact.gamma_n: the contact with m* = {:.4g} kg is "
-                                   "overdamped (c_n/(2 m*) >= sqrt(k_n/m*)); lower gamma_n",
-                                   s.file, m));
-    const double t = collision_time(cs.k_n, m, c);
-    if (t < d.t_c) {
-      d.t_c = t;
-      d.m_eff_stiffest = m;
-      d.c_n_stiffest = c;
+  for (const ContactPair& c : contacts) {
+    const ContactTime t = pass.collision_time(c);
+    if (t.overdamped) {
+      const ModelInfo* damping = find_contact_model(Role::damping, s.contact.choice.damping);
+      const char* key = damping && damping->chosen_by ? damping->chosen_by : "damping";
+      throw InputError(fmt::format("{}: contact.{}: the contact with m* = {:.4g} kg is overdamped "
+                                   "(it would not rebound); lower contact.{}",
+                                   s.file, key, c.m_eff, key));
+    }
+    if (t.t_c < d.t_c) {
+      d.t_c = t.t_c;
+      d.m_eff_stiffest = c.m_eff;
+      d.c_n_stiffest = t.c_n;
     }
   }
   d.dt = choose_time_step(d.t_c, s.time_step, s.file.c_str());
@@ -349,8 +354,8 @@ BuiltScene build(const SceneSpec& s) {
   d.particles = store.size();
   d.frozen = store.size() - store.count_free();
   const double r_mean = radius_range(s, store, d);
-  const ContactParameters cp = contact_parameters(s, d);
-  collision_time_and_step(s, cp, stiffest_masses(s, store, !walls.empty(), d), d);
+  std::unique_ptr<ContactPass> pass = contact_pass(s, !walls.empty());
+  collision_time_and_step(s, *pass, stiffest_contacts(s, store, !walls.empty(), d), d);
   steps_and_skin(s, r_mean, d);
   setup.box = periodic_box(s, d);
   check_observed_particles(s, store);
@@ -363,7 +368,7 @@ BuiltScene build(const SceneSpec& s) {
   setup.dt = d.dt;
   setup.skin = d.skin;
   setup.sort_every = s.sort_every;
-  setup.contact = make_contact_pass(s.contact.choice, cp, setup.box.any(), !walls.empty());
+  setup.contact = std::move(pass);
   BuiltScene out;
   out.derived = d;
   out.sim = std::make_unique<Simulation>(std::move(setup));

@@ -13,8 +13,6 @@ struct DerivedQuantities {
   double c_n_stiffest = 0;   // its normal damping coefficient [kg/s]
   double m_eff_pair_min = 0; // smallest free-free reduced mass [kg] (0 if < 2 free grains)
   double m_eff_wall_min = 0; // smallest free-wall/frozen reduced mass [kg] (0 if none)
-  double zeta = 0;           // damping ratio [-] (restitution damping)
-  double gamma_n = 0;        // [1/s] (mass-scaled damping)
   double dt = 0;             // [s]
   std::int64_t steps = 0;
   double skin = 0;             // [m]

@@ -1,5 +1,6 @@
 #include "boundary/Walls.hpp"
 #include "core/Error.hpp"
+#include "scene/ContactReader.hpp"
 #include "scene/Overrides.hpp"
 #include "scene/SceneSpec.hpp"
 #include "scene/TomlReader.hpp"
@@ -81,48 +82,6 @@ void read_gravity(TomlReader& g, SceneSpec& s) {
     s.gravity = Vec3(mag * std::sin(th), 0.0, -mag * std::cos(th));
   }
   g.finish();
-}
-
-void read_contact(TomlReader& c, SceneSpec& s) {
-  ContactSpec& k = s.contact;
-  c.string_or("normal", "hooke", {"hooke"});
-  k.k_n = c.number("k_n", Range::positive());
-  k.choice.clip_normal = c.boolean_or("clip_normal", false);
-  const bool has_e = c.has("restitution"), has_g = c.has("gamma_n");
-  if (has_e == has_g)
-    c.fail("restitution", "give exactly one of contact.restitution (e) and contact.gamma_n [1/s]");
-  if (has_e) {
-    k.restitution = c.number("restitution", {0, 1, true, false});
-    k.choice.damping = DampingKind::restitution;
-  } else {
-    k.gamma_n = c.number("gamma_n", Range::non_negative());
-    k.choice.damping = DampingKind::mass_scaled;
-  }
-  const std::string tangential =
-      c.string_or("tangential", "none", {"none", "linear_nohistory", "linear_history"});
-  k.choice.tangential = tangential == "none"               ? TangentialKind::none
-                        : tangential == "linear_nohistory" ? TangentialKind::linear_nohistory
-                                                           : TangentialKind::linear_history;
-  if (k.choice.tangential != TangentialKind::none)
-    k.mu = c.number("mu", Range::non_negative());
-  else
-    k.mu = c.number_or("mu", 0.0, Range::non_negative());
-  k.tangential_damping_ratio = c.number_or("tangential_damping_ratio", 0.5, Range::non_negative());
-  // Read whatever the law, so that switching laws with --set keeps a scene valid;
-  // only linear_history uses it.
-  k.k_t_ratio = c.number_or("k_t_ratio", 2.0 / 7.0, Range::positive());
-  const std::string rolling =
-      c.string_or("rolling", "none", {"none", "constant_torque", "spring_dashpot"});
-  k.choice.rolling = rolling == "none"              ? RollingKind::none
-                     : rolling == "constant_torque" ? RollingKind::constant_torque
-                                                    : RollingKind::spring_dashpot;
-  if (k.choice.rolling != RollingKind::none)
-    k.mu_rolling = c.number("mu_rolling", Range::non_negative());
-  else
-    k.mu_rolling = c.number_or("mu_rolling", 0.0, Range::non_negative());
-  // Read whatever the law, as k_t_ratio; only spring_dashpot uses it.
-  k.rolling_damping_ratio = c.number_or("rolling_damping_ratio", 0.3, Range::non_negative());
-  c.finish();
 }
 
 Vec3 read_box(TomlReader& t, std::string_view lo_key, std::string_view hi_key, Vec3& hi) {
@@ -288,6 +247,7 @@ void read_materials(TomlReader& top, SceneSpec& s) {
       if (other.name == spec.name)
         m.fail("name", fmt::format("material \"{}\" is defined twice", spec.name));
     spec.density = m.number("density", Range::positive());
+    read_material_keys(m, spec);
     m.finish();
     s.materials.push_back(spec);
   }
@@ -461,6 +421,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
   auto contact = top.table("contact");
   if (!contact) top.fail("contact", "missing (required): [contact]");
   read_contact(*contact, s);
+  require_material_keys(top, s);
   read_neighbor_and_domain(top, s);
   read_walls_and_particles(top, s);
   read_channel(top, s);

@@ -7,6 +7,7 @@
 #include "integrate/TimeStep.hpp"
 
 #include <cstdint>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -17,18 +18,17 @@ namespace hf {
 struct MaterialSpec {
   std::string name;
   double density = 0; // [kg/m^3]
+  // The contact models' material keys this material gives (youngs_modulus...),
+  // in the units of their declarations (contact/ModelDecl.hpp).
+  std::map<std::string, double, std::less<>> values;
 };
 
+// The contact law: a model per role, by keyword, and every [contact] key the
+// registered models declare (given, or its default), validated against the
+// declarations (contact/ModelDecl.hpp, docs/scene-format.md).
 struct ContactSpec {
   ContactChoice choice;
-  double k_n = 0;                        // [N/m]
-  std::optional<double> restitution;     // e, converted to a damping ratio
-  std::optional<double> gamma_n;         // [1/s], c_n = gamma_n m*
-  double mu = 0.5;                       // [-]
-  double k_t_ratio = 2.0 / 7.0;          // k_t = k_t_ratio k_n [-]
-  double tangential_damping_ratio = 0.5; // c_t = ratio c_n [-]
-  double mu_rolling = 0;                 // rolling friction coefficient [-]
-  double rolling_damping_ratio = 0.3;    // eta_r of the spring_dashpot rolling model [-]
+  ContactInputs inputs;
 };
 
 struct ParticleSpec {

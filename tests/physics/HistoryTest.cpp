@@ -1,6 +1,7 @@
 // linear_history keeps the tangential spring across neighbour rebuilds, also
 // when the rebuild sorts the particles and the pair's order flips.
 #include "contact/Registry.hpp"
+#include "contact/Restitution.hpp"
 #include "support/TestSupport.hpp"
 
 #include <gtest/gtest.h>
@@ -79,12 +80,12 @@ TEST(History, CarriedWithFlippedSignWhenTheSortSwapsAPair) {
   // B is rebuilt after the particles were reordered (the pair's i and j swap),
   // so its history must come across negated. Both then evaluate again: the
   // forces on each grain must agree bit for bit.
-  ContactChoice choice{false, DampingKind::restitution, TangentialKind::linear_history};
-  ContactParameters params;
-  params.k_n = 1e4;
-  params.zeta = 0.28;
-  params.mu = 0.5;
-  params.k_t = 2.0 / 7.0 * 1e4;
+  ContactChoice choice;
+  choice.tangential = "linear_history";
+  ContactInputs params = contact_defaults(); // k_t = 2/7 k_n
+  params.set("k_n", 1e4);
+  params.set("restitution", restitution_from_damping_ratio(0.28));
+  params.set("mu", 0.5);
   auto make_store = [](bool swapped) {
     ParticleStore s;
     ParticleInit a, b;

@@ -35,10 +35,10 @@ TEST(MovingWall, GrainLeavesAnApproachingWallAtOnePlusETimesItsSpeed) {
   setup.walls.push_back(Plane{Vec3(0, R + gap, 0), Vec3(0, -1, 0), Vec3(0, 0, 0), "y_high"});
   setup.dt = t_c / 1000;
   setup.skin = 0.2 * R;
-  ContactParameters cp;
-  cp.k_n = k_n;
-  cp.zeta = zeta;
-  setup.contact = make_contact_pass(ContactChoice{}, cp, false, true);
+  ContactInputs in = contact_defaults();
+  in.set("k_n", k_n);
+  in.set("restitution", restitution_from_damping_ratio(zeta));
+  setup.contact = make_contact_pass(ContactChoice{}, in, false, true);
   Simulation sim(std::move(setup));
   sim.move_wall(0, Vec3(0, -0.05, 0), V); // far beyond: still moving at the end
   // The wall reaches the grain after gap / V, the contact lasts t_c.
@@ -79,17 +79,16 @@ TEST(MovingWall, NarrowingGapPushesGrainsAndNeverPassesThroughThem) {
   setup.walls.push_back(Plane{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 0), "x_low"});
   setup.walls.push_back(Plane{Vec3(16e-3, 0, 0), Vec3(-1, 0, 0), Vec3(0, 0, 0), "x_high"});
   setup.gravity = Vec3(0, 0, -9.81);
-  ContactParameters cp;
-  cp.k_n = 1e3;
-  cp.zeta = damping_ratio_from_restitution(0.4);
-  cp.mu = 0.5;
-  cp.k_t = 2.0 / 7.0 * cp.k_n;
+  ContactInputs in = contact_defaults(); // k_t = 2/7 k_n
+  in.set("k_n", 1e3);
+  in.set("restitution", 0.4);
+  in.set("mu", 0.5);
   ContactChoice choice;
-  choice.tangential = TangentialKind::linear_history;
+  choice.tangential = "linear_history";
   const double m = rho * 4.0 / 3.0 * pi * R * R * R;
-  setup.dt = pi * std::sqrt(0.5 * m / cp.k_n) / 50; // t_c / 50 of a pair
+  setup.dt = pi * std::sqrt(0.5 * m / in["k_n"]) / 50; // t_c / 50 of a pair
   setup.skin = 0.2 * R;
-  setup.contact = make_contact_pass(choice, cp, false, true);
+  setup.contact = make_contact_pass(choice, in, false, true);
   Simulation sim(std::move(setup));
   sim.step(static_cast<std::int64_t>(0.1 / sim.dt())); // let them fall and settle a little
   sim.move_wall(2, Vec3(0, W_new, 0), V);

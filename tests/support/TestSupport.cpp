@@ -1,6 +1,7 @@
 #include "support/TestSupport.hpp"
 
 #include "contact/Registry.hpp"
+#include "contact/Restitution.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -67,10 +68,10 @@ std::unique_ptr<Simulation> channel_simulation(ParticleStore grains, double thet
   }
   setup.dt = 1e-6;
   setup.skin = 1e-4;
-  ContactParameters cp;
-  cp.k_n = 1e3;
-  cp.zeta = 0.3;
-  setup.contact = make_contact_pass(ContactChoice{}, cp, false, false);
+  ContactInputs in = contact_defaults();
+  in.set("k_n", 1e3);
+  in.set("restitution", restitution_from_damping_ratio(0.3)); // zeta = 0.3
+  setup.contact = make_contact_pass(ContactChoice{}, in, false, false);
   return std::make_unique<Simulation>(std::move(setup));
 }
 

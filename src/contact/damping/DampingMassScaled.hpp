@@ -1,5 +1,6 @@
 #pragma once
 #include "contact/ContactGeom.hpp"
+#include "contact/ModelDecl.hpp"
 
 namespace hf {
 
@@ -7,11 +8,19 @@ namespace hf {
 // [kg/s] with gamma_n in 1/s (LAMMPS gran/hooke, LIGGGHTS hooke/stiffness with
 // absolute_damping off). e then depends on m*, so on the pair's sizes.
 struct DampingMassScaled {
+  static constexpr Role role = Role::damping;
   static constexpr const char* name = "mass_scaled";
+  static constexpr const char* doc = "c_n = gamma_n m* (LAMMPS gran/hooke): e depends on m*";
+  static constexpr unsigned works_with = kLinearNormal;
+  static constexpr const char* chosen_by = "gamma_n";
+  static constexpr std::array params{
+      required_param("gamma_n", "1/s", "damping rate, c_n = gamma_n m*", 0, kInf, false)};
   struct Params {
     double gamma_n; // [1/s]
   };
+  template <class Normal> static Params make(const ContactInputs& in) { return {in["gamma_n"]}; }
   static double coefficient(const ContactGeom& g, const Params& p) { return p.gamma_n * g.m_eff; }
 };
+HF_CONTACT_MODEL(DampingMassScaled);
 
 } // namespace hf

@@ -1,5 +1,6 @@
 #pragma once
 #include "contact/ContactGeom.hpp"
+#include "contact/ModelDecl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,12 +20,19 @@ namespace hf {
 // that brings w_rel to zero, |w_rel| / (dt (1/I_i + 1/I_j)), so a grain at rest
 // stays at rest instead of chattering.
 struct RollingConstantTorque {
+  static constexpr Role role = Role::rolling;
   static constexpr const char* name = "constant_torque";
+  static constexpr const char* doc = "M_r = -mu_r R* F_n w_rel/|w_rel| (Ai et al. 2011, model A)";
   static constexpr bool enabled = true;
+  static constexpr bool needs_r_eff = true;
+  static constexpr bool needs_rotation = true;
   static constexpr int history_size = 0;
+  static constexpr std::array params{
+      required_param("mu_rolling", "-", "rolling friction coefficient mu_r", 0, kInf, false)};
   struct Params {
     double mu_r; // rolling friction coefficient [-]
   };
+  template <class Normal> static Params make(const ContactInputs& in) { return {in["mu_rolling"]}; }
   static void torque(const ContactGeom& g, const Params& p, double fn, double*, double& rx,
                      double& ry, double& rz) {
     const double w = std::sqrt(g.wrx * g.wrx + g.wry * g.wry + g.wrz * g.wrz); // [rad/s]
@@ -37,5 +45,6 @@ struct RollingConstantTorque {
     rz = s * g.wrz;
   }
 };
+HF_CONTACT_MODEL(RollingConstantTorque);
 
 } // namespace hf

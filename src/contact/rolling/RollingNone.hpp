@@ -1,5 +1,6 @@
 #pragma once
 #include "contact/ContactGeom.hpp"
+#include "contact/ModelDecl.hpp"
 
 namespace hf {
 
@@ -8,12 +9,17 @@ namespace hf {
 // ContactForcePass already applies its torque (ContactForce::r*), so adding
 // one does not touch the force loop.
 struct RollingNone {
+  static constexpr Role role = Role::rolling;
   static constexpr const char* name = "none";
+  static constexpr const char* doc = "no rolling resistance";
   static constexpr bool enabled = false;
   static constexpr int history_size = 0;
+  static constexpr std::array<ParamDecl, 0> params{};
   struct Params {};
+  template <class Normal> static Params make(const ContactInputs&) { return {}; }
   static void torque(const ContactGeom&, const Params&, double, double*, double&, double&,
                      double&) {}
 };
+HF_CONTACT_MODEL(RollingNone);
 
 } // namespace hf

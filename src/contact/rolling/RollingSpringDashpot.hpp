@@ -1,5 +1,6 @@
 #pragma once
 #include "contact/ContactGeom.hpp"
+#include "contact/ModelDecl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,14 +26,28 @@ namespace hf {
 // (twisting too). M_k [N m] is the history, 3 doubles per contact, kept in the
 // lab frame (not rotated with the pair, as in LIGGGHTS).
 struct RollingSpringDashpot {
+  static constexpr Role role = Role::rolling;
   static constexpr const char* name = "spring_dashpot";
+  static constexpr const char* doc =
+      "elastic-plastic spring-dashpot, k_r = 2.25 k_n mu_r^2 R*^2 (Ai et al. 2011, model C)";
+  static constexpr unsigned works_with = kLinearNormal; // k_r from k_n
   static constexpr bool enabled = true;
+  static constexpr bool needs_r_eff = true;
+  static constexpr bool needs_rotation = true;
   static constexpr int history_size = 3;
+  static constexpr std::array params{
+      required_param("mu_rolling", "-", "rolling friction coefficient mu_r", 0, kInf, false),
+      default_param("rolling_damping_ratio", "-", "eta_r of the rolling dashpot", 0.3)};
   struct Params {
     double mu_r;       // rolling friction coefficient [-]
     double k_r_per_r2; // k_r / R*^2 = 2.25 k_n mu_r^2 [N/m]
     double eta_r;      // damping ratio of the rolling dashpot [-]
   };
+  // k_r / R*^2 = 2.25 k_n mu_r^2 (Ai et al. 2011).
+  template <class Normal> static Params make(const ContactInputs& in) {
+    const double mu_r = in["mu_rolling"];
+    return {mu_r, 2.25 * in["k_n"] * mu_r * mu_r, in["rolling_damping_ratio"]};
+  }
   static void torque(const ContactGeom& g, const Params& p, double fn, double* m_k, double& rx,
                      double& ry, double& rz) {
     const double k_r = p.k_r_per_r2 * g.r_eff * g.r_eff; // [N m/rad]
@@ -56,5 +71,6 @@ struct RollingSpringDashpot {
     rz = m_k[2] - c * g.wrz;
   }
 };
+HF_CONTACT_MODEL(RollingSpringDashpot);
 
 } // namespace hf

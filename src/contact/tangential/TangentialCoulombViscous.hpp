@@ -1,5 +1,6 @@
 #pragma once
 #include "contact/ContactGeom.hpp"
+#include "contact/ModelDecl.hpp"
 
 #include <cmath>
 
@@ -10,13 +11,22 @@ namespace hf {
 // V_s, with no spring and no history. Same as LAMMPS `pair granular ...
 // tangential linear_nohistory`, whose cap also uses |F_n| with its damping part.
 struct TangentialCoulombViscous {
+  static constexpr Role role = Role::tangential;
   static constexpr const char* name = "linear_nohistory";
+  static constexpr const char* doc =
+      "F_t = -min(mu |F_n|, c_t |v_t|) v_t/|v_t| (the paper's law), no history";
   static constexpr bool enabled = true;
   static constexpr int history_size = 0;
+  static constexpr std::array params{
+      required_param("mu", "-", "friction coefficient", 0, kInf, false),
+      default_param("tangential_damping_ratio", "-", "c_t / c_n", 0.5)};
   struct Params {
     double mu;            // friction coefficient [-]
     double damping_ratio; // c_t = damping_ratio * c_n [-]
   };
+  template <class Normal> static Params make(const ContactInputs& in) {
+    return {in["mu"], in["tangential_damping_ratio"]};
+  }
   static void force(const ContactGeom& g, const Params& p, double fn, double c_n, double*,
                     double& ftx, double& fty, double& ftz) {
     const double c_t = p.damping_ratio * c_n; // [kg/s]
@@ -33,5 +43,6 @@ struct TangentialCoulombViscous {
     ftz = slip ? ftz * scale : ftz;
   }
 };
+HF_CONTACT_MODEL(TangentialCoulombViscous);
 
 } // namespace hf

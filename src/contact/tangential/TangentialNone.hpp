@@ -1,16 +1,22 @@
 #pragma once
 #include "contact/ContactGeom.hpp"
+#include "contact/ModelDecl.hpp"
 
 namespace hf {
 
 // No tangential force: frictionless grains, no torque, no angular update.
 struct TangentialNone {
+  static constexpr Role role = Role::tangential;
   static constexpr const char* name = "none";
+  static constexpr const char* doc = "no tangential force: frictionless grains, no torque";
   static constexpr bool enabled = false;
   static constexpr int history_size = 0;
+  static constexpr std::array<ParamDecl, 0> params{};
   struct Params {};
+  template <class Normal> static Params make(const ContactInputs&) { return {}; }
   static void force(const ContactGeom&, const Params&, double, double, double*, double&, double&,
                     double&) {}
 };
+HF_CONTACT_MODEL(TangentialNone);
 
 } // namespace hf

@@ -1,0 +1,44 @@
+#pragma once
+// The tangential spring with Coulomb cap that the history laws share (not a
+// model itself: it has no HF_CONTACT_MODEL line). In the form of LAMMPS
+// gran/hooke/history (Cundall & Strack, Geotechnique 29, 1979):
+//   xi += v_t dt, then xi is projected onto the current tangent plane;
+//   F_t = -(k_t xi + c_t v_t), capped at `cap`; on slip xi is set back so
+//   that k_t xi + c_t v_t has the capped length.
+// k_t [N/m], c_t [kg/s], cap [N], xi [m] (3 doubles of history), F_t [N].
+#include "contact/ContactGeom.hpp"
+
+#include <cmath>
+
+namespace hf {
+
+inline void capped_spring(const ContactGeom& g, double k_t, double c_t, double cap, double* xi,
+                          double& ftx, double& fty, double& ftz) {
+  xi[0] += g.vtx * g.dt;
+  xi[1] += g.vty * g.dt;
+  xi[2] += g.vtz * g.dt;
+  const double along_n = xi[0] * g.nx + xi[1] * g.ny + xi[2] * g.nz;
+  xi[0] -= along_n * g.nx;
+  xi[1] -= along_n * g.ny;
+  xi[2] -= along_n * g.nz;
+  ftx = -(k_t * xi[0] + c_t * g.vtx);
+  fty = -(k_t * xi[1] + c_t * g.vty);
+  ftz = -(k_t * xi[2] + c_t * g.vtz);
+  const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+  // Written as selects, not a branch, so the law vectorises; the sticking
+  // path keeps xi and F_t exactly as computed above.
+  const bool slip = ft2 > cap * cap; // then also ft2 > 0
+  const double scale = cap / std::sqrt(slip ? ft2 : 1.0);
+  const double damp = c_t / k_t; // [s]
+  const double x0 = scale * (xi[0] + damp * g.vtx) - damp * g.vtx;
+  const double x1 = scale * (xi[1] + damp * g.vty) - damp * g.vty;
+  const double x2 = scale * (xi[2] + damp * g.vtz) - damp * g.vtz;
+  xi[0] = slip ? x0 : xi[0];
+  xi[1] = slip ? x1 : xi[1];
+  xi[2] = slip ? x2 : xi[2];
+  ftx = slip ? ftx * scale : ftx;
+  fty = slip ? fty * scale : fty;
+  ftz = slip ? ftz * scale : ftz;
+}
+
+} // namespace hf
