@@ -34,9 +34,11 @@ std::string joined(const std::vector<std::string>& items) {
 
 std::string normal_kind_text(unsigned kinds) {
   std::vector<std::string> names;
-  for (const ModelInfo& m : contact_models(Role::normal))
-    if ((kinds & m.kind) && std::find(names.begin(), names.end(), m.keyword) == names.end())
-      names.push_back(fmt::format("\"{}\"", m.keyword));
+  for (const ModelInfo& m : contact_models(Role::normal)) {
+    const std::string name = fmt::format("\"{}\"", m.keyword);
+    if ((kinds & m.kind) && std::find(names.begin(), names.end(), name) == names.end())
+      names.push_back(name);
+  }
   return joined(names);
 }
 

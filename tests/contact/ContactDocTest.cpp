@@ -16,8 +16,16 @@ TEST(ContactDoc, SceneFormatHoldsTheTablesTheDeclarationsGive) {
   ASSERT_TRUE(in) << path;
   std::stringstream text;
   text << in.rdbuf();
-  EXPECT_EQ(text.str(), with_contact_tables(text.str()))
-      << "run: heapflow models --update docs/scene-format.md";
+  // The first line that differs, rather than the whole file.
+  std::istringstream have(text.str()), want(with_contact_tables(text.str()));
+  std::string a, b;
+  for (int line = 1; std::getline(want, b); ++line) {
+    const bool more = static_cast<bool>(std::getline(have, a));
+    ASSERT_TRUE(more && a == b) << "docs/scene-format.md:" << line << " is\n  " << a
+                                << "\nthe declarations give\n  " << b
+                                << "\nrun: heapflow models --update docs/scene-format.md";
+  }
+  EXPECT_FALSE(std::getline(have, a)) << "docs/scene-format.md is longer than expected";
 }
 
 TEST(ContactDoc, AFileWithoutTheMarkersIsRefused) {
