@@ -20,7 +20,7 @@ EnergyBalance energy_balance(const Simulation& sim) {
       const double gap = (s.x[i] - w.point.x()) * w.normal.x() +
                          (s.y[i] - w.point.y()) * w.normal.y() +
                          (s.z[i] - w.point.z()) * w.normal.z() - s.radius[i];
-      if (gap < 0) e.elastic += law.elastic_energy(-gap, s.radius[i]);
+      if (gap < 0) e.elastic += law.elastic_energy(-gap, s.radius[i], s.material[i], s.material[i]);
     }
   }
   const PairList& pl = sim.pairs();
@@ -35,7 +35,8 @@ EnergyBalance energy_balance(const Simulation& sim) {
       const double overlap = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (overlap > 0)
         e.elastic +=
-            law.elastic_energy(overlap, s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]));
+            law.elastic_energy(overlap, s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]),
+                               s.material[i], s.material[j]);
     }
   return e;
 }

@@ -25,6 +25,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <set>
 #include <sstream>
 
 namespace hf {
@@ -362,18 +363,27 @@ nlohmann::json contact_models_json(const ContactChoice& c) {
 }
 
 // The parameters the chosen models declare, with their units: [contact]
-// keys, then the material keys (one value for the scene).
+// keys by their name, material keys as "<material>.<key>".
 nlohmann::json contact_parameters_json(const SceneSpec& spec) {
   const ContactChoice& c = spec.contact.choice;
   nlohmann::json out = nlohmann::json::array();
+  std::set<std::string> seen; // a key two models share (poisson_ratio), once
   for (const ModelInfo* m : {find_contact_model(Role::normal, c.normal, c.clip_normal),
                              find_contact_model(Role::damping, c.damping),
                              find_contact_model(Role::tangential, c.tangential),
                              find_contact_model(Role::rolling, c.rolling)})
     for (const ParamDecl& p : m->params) {
-      const auto& values =
-          p.scope == Scope::contact ? spec.contact.inputs.values : spec.materials[0].values;
-      out.push_back({{"key", p.key}, {"value", values.find(p.key)->second}, {"unit", p.unit}});
+      if (!seen.insert(p.key).second) continue;
+      if (p.scope == Scope::contact) {
+        out.push_back({{"key", p.key},
+                       {"value", spec.contact.inputs.values.find(p.key)->second},
+                       {"unit", p.unit}});
+        continue;
+      }
+      for (const MaterialSpec& mat : spec.materials)
+        out.push_back({{"key", mat.name + "." + p.key},
+                       {"value", mat.values.find(p.key)->second},
+                       {"unit", p.unit}});
     }
   return out;
 }

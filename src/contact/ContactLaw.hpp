@@ -36,6 +36,10 @@ struct ContactLaw {
                                       model_info<Tangential>().needs_r_eff ||
                                       model_info<Rolling>().needs_r_eff;
   static constexpr bool needs_rotation = model_info<Rolling>().needs_rotation;
+  // Parameters per pair of materials (a model reads a material key): the pass
+  // then looks each contact's up by its grains' materials.
+  static constexpr bool per_material = reads_materials<Normal>() || reads_materials<Damping>() ||
+                                       reads_materials<Tangential>() || reads_materials<Rolling>();
 
   static std::string name() {
     return std::string(Normal::name) + (Normal::clips ? "(clipped)" : "") + " + " + Damping::name +
@@ -47,6 +51,20 @@ struct ContactLaw {
   static Params make(const ContactInputs& in) {
     return {Normal::make(in), Damping::template make<Normal>(in),
             Tangential::template make<Normal>(in), Rolling::template make<Normal>(in)};
+  }
+  // Per pair of materials (i, j) at i M + j, M materials; one entry unless
+  // per_material.
+  static std::vector<Params> make_table(const ContactInputs& in) {
+    if constexpr (!per_material) {
+      return {make(in)};
+    } else {
+      const int m = in.material_count();
+      std::vector<Params> table(std::size_t(m) * std::size_t(m));
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+          table[std::size_t(i) * std::size_t(m) + std::size_t(j)] = make(in.for_pair(i, j));
+      return table;
+    }
   }
 
   // Numbers the law derives from the scene's (e -> damping ratio), by name.

@@ -52,10 +52,12 @@ public:
   virtual std::vector<std::string> passes() const = 0;
   virtual bool produces_torque() const = 0;
   // The law's collision time for a contact of reduced mass m* [kg] and radius
-  // R* [m] (the time step comes from it), and its elastic energy [J] at
-  // overlap delta [m] (the energy guard, app/EnergyGuard.hpp).
+  // R* [m] (the time step comes from it; the shortest over the pairs of
+  // materials), and its elastic energy [J] at overlap delta [m] between
+  // grains of materials i and j (the energy guard, app/EnergyGuard.hpp).
   virtual ContactTime collision_time(const ContactPair& c) const = 0;
-  virtual double elastic_energy(double delta, double r_eff) const = 0;
+  virtual double elastic_energy(double delta, double r_eff, int material_i,
+                                int material_j) const = 0;
   // What the law derived from the scene's numbers (e -> damping ratio), by name.
   virtual std::vector<std::pair<std::string, double>> derived_parameters() const = 0;
   virtual int history_per_contact() const = 0; // doubles per contact, 0 if none

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #define HF_CONTACT_MODEL(type) static_assert(sizeof(type) > 0, #type " is a contact model")
 
@@ -69,19 +70,37 @@ constexpr ParamDecl material_param(const char* key, const char* unit, const char
 }
 
 // The numbers a scene gives the chosen models: every declared [contact] key
-// (its default when absent) and every declared material key, one value for
-// the scene (scene/Build.cpp checks the materials agree).
+// (its default when absent), and each material's keys. A model forms its
+// parameters for one pair of materials (i, j): in[key] is a [contact] key or
+// material i's, in.partner(key) material j's. A key in `values` serves both
+// sides (a program that builds a law without a scene, or one material).
 class ContactInputs {
 public:
-  std::map<std::string, double, std::less<>> values;
-  double operator[](std::string_view key) const {
-    const auto it = values.find(key);
-    if (it == values.end())
-      throw std::logic_error("contact model reads \"" + std::string(key) +
-                             "\", which no chosen model declares");
-    return it->second;
-  }
+  using Values = std::map<std::string, double, std::less<>>;
+  Values values;
+  std::vector<Values> materials; // by material index
+  double operator[](std::string_view key) const { return find(key, m_side_i); }
+  double partner(std::string_view key) const { return find(key, m_side_j); }
   void set(const std::string& key, double v) { values[key] = v; }
+  // The same inputs, for the contact of a material-i grain with a material-j
+  // grain (a wall counts as the grain's own material: i = j).
+  ContactInputs for_pair(int i, int j) const {
+    ContactInputs out = *this;
+    out.m_side_i = i;
+    out.m_side_j = j;
+    return out;
+  }
+  int material_count() const { return materials.empty() ? 1 : int(materials.size()); }
+
+private:
+  int m_side_i = -1, m_side_j = -1;
+  double find(std::string_view key, int side) const {
+    if (const auto it = values.find(key); it != values.end()) return it->second;
+    if (side >= 0 && side < int(materials.size()))
+      if (const auto it = materials[side].find(key); it != materials[side].end()) return it->second;
+    throw std::logic_error("contact model reads \"" + std::string(key) +
+                           "\", which no chosen model declares");
+  }
 };
 
 // A contact's reduced mass [kg] and radius [m], where the time step is set.
@@ -111,6 +130,13 @@ struct ModelInfo {
   bool needs_rotation;   // reads w_i - w_j and the inertias
   int history_size;      // doubles per contact
 };
+
+// Whether model M reads a material key (its parameters then differ by pair).
+template <class M> constexpr bool reads_materials() {
+  for (const ParamDecl& p : M::params)
+    if (p.scope == Scope::material) return true;
+  return false;
+}
 
 template <class M> constexpr ModelInfo model_info() {
   ModelInfo m{M::role, M::name,    M::doc, std::span<const ParamDecl>(M::params),

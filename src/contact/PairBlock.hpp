@@ -58,6 +58,7 @@ template <class Law> struct PairBlock {
     if constexpr (Law::has_rolling)
       for (auto* a : {&wrx, &wry, &wrz, &inv_inertia_sum, &rx, &ry, &rz})
         a->resize(lanes);
+    if constexpr (Law::per_material) pair_kind.resize(lanes);
     for (auto& a : history)
       a.resize(lanes);
     entry.resize(lanes);
@@ -82,10 +83,11 @@ template <class Law> struct PairBlock {
   std::vector<double> gx, gy, gz;
   std::vector<double> delta;
   std::vector<double> rx, ry, rz;
-  std::vector<std::uint32_t> entry; // the contact's pair in the list (its history)
-  std::vector<std::uint32_t> lo;    // its row's grain i
-  std::vector<std::uint32_t> hi;    // its partner j
-  std::vector<std::uint32_t> slot;  // its cross-group buffer slot, or kInGroup
+  std::vector<std::uint32_t> entry;     // the contact's pair in the list (its history)
+  std::vector<std::uint32_t> lo;        // its row's grain i
+  std::vector<std::uint32_t> hi;        // its partner j
+  std::vector<std::uint32_t> slot;      // its cross-group buffer slot, or kInGroup
+  std::vector<std::uint32_t> pair_kind; // its materials i M + j, laws per material only
 };
 
 // Raw pointers into a block for the gather stage, so the compiler keeps them
@@ -111,9 +113,12 @@ template <class Law> struct PairLanes {
   double* __restrict history[H > 0 ? H : 1];
 };
 
-// Stage 2: the law over the block's first `count` contacts (all of them touch).
-template <class Law>
-void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& params, double dt) {
+// Stage 2: the law over the block's first `count` contacts (all of them touch),
+// with `params`, or with table[pair_kind] when PerPair (a law per material in
+// a scene of several materials).
+template <class Law, bool PerPair = false>
+void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& params,
+                    const typename Law::Params* table, double dt) {
   constexpr int H = Law::history_size;
   double* __restrict hist[H > 0 ? H : 1];
   for (int q = 0; q < H; ++q)
@@ -130,6 +135,8 @@ void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& pa
   double* __restrict gx = b.gx.data(), * __restrict gy = b.gy.data(), * __restrict gz = b.gz.data();
   double* __restrict dl = b.delta.data();
   double* __restrict rx = b.rx.data(), * __restrict ry = b.ry.data(), * __restrict rz = b.rz.data();
+  const std::uint32_t* __restrict kind = b.pair_kind.data();
+  (void)table, (void)kind; // laws per material only
 #pragma GCC ivdep
   for (int c = 0; c < count; ++c) {
     const double r = std::sqrt(rsq[c]);
@@ -160,7 +167,10 @@ void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& pa
     for (int q = 0; q < H; ++q)
       h[q] = hist[q][c];
     ContactForce f;
-    Law::evaluate(g, params, h, f);
+    if constexpr (PerPair)
+      Law::evaluate(g, table[kind[c]], h, f);
+    else
+      Law::evaluate(g, params, h, f);
     for (int q = 0; q < H; ++q)
       hist[q][c] = h[q];
     fx[c] = f.fx;

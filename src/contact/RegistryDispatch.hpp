@@ -9,6 +9,7 @@
 #include "contact/Registry.hpp"
 
 #include <memory>
+#include <utility>
 
 namespace hf::registry_detail {
 
@@ -27,12 +28,12 @@ template <class N, class M> constexpr bool works() {
   return (model_info<M>().works_with & N::kind) != 0;
 }
 
-template <class Law>
-PassPtr with_geometry(const typename Law::Params& p, bool periodic, bool walls) {
-  if (periodic && walls) return std::make_unique<ContactForcePass<Law, true, true>>(p);
-  if (periodic) return std::make_unique<ContactForcePass<Law, true, false>>(p);
-  if (walls) return std::make_unique<ContactForcePass<Law, false, true>>(p);
-  return std::make_unique<ContactForcePass<Law, false, false>>(p);
+template <class Law> PassPtr with_geometry(const ContactInputs& in, bool periodic, bool walls) {
+  auto p = Law::make_table(in);
+  if (periodic && walls) return std::make_unique<ContactForcePass<Law, true, true>>(std::move(p));
+  if (periodic) return std::make_unique<ContactForcePass<Law, true, false>>(std::move(p));
+  if (walls) return std::make_unique<ContactForcePass<Law, false, true>>(std::move(p));
+  return std::make_unique<ContactForcePass<Law, false, false>>(std::move(p));
 }
 
 template <class Normal, class Tangential, class Damping, class RollingList>
@@ -43,7 +44,7 @@ PassPtr with_rolling(const ContactChoice& c, const ContactInputs& in, bool perio
     } else {
       if (c.rolling != Rolling::name) return nullptr;
       using Law = ContactLaw<Normal, Damping, Tangential, Rolling>;
-      return with_geometry<Law>(Law::make(in), periodic, walls);
+      return with_geometry<Law>(in, periodic, walls);
     }
   });
 }

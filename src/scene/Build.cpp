@@ -185,24 +185,12 @@ double radius_range(const SceneSpec& s, const ParticleStore& store, DerivedQuant
   return s.hopper ? s.hopper->radius : r_sum / static_cast<double>(store.size());
 }
 
-// The inputs of the contact models: the [contact] keys, and each material
-// key the chosen models declare, one value for the scene. Per-pair moduli
-// are not implemented: the materials must agree on those keys (walls count
-// as the grains' material).
+// The inputs of the contact models: the [contact] keys, and each material's
+// keys (a law that reads them forms its parameters per pair of materials).
 ContactInputs contact_inputs(const SceneSpec& s) {
   ContactInputs in = s.contact.inputs;
-  for (std::size_t k = 0; k < s.materials.size(); ++k)
-    for (const auto& [key, value] : s.materials[k].values) {
-      const auto it = in.values.find(key);
-      if (it == in.values.end()) {
-        in.set(key, value);
-      } else if (it->second != value) {
-        throw InputError(fmt::format(
-            "{}: materials[{}].{}: {:.6g} differs from the {:.6g} of materials[0]: the contact "
-            "law takes one value for the scene (per-pair values are not implemented)",
-            s.file, k, key, value, it->second));
-      }
-    }
+  for (const MaterialSpec& m : s.materials)
+    in.materials.push_back(m.values);
   return in;
 }
 

@@ -27,24 +27,29 @@ constexpr double kPi = std::numbers::pi;
 // The grains: d = 1 mm, rho = 2500 kg/m^3, E = 50 MPa, nu = 0.3, G = E / 2.6.
 constexpr double kR = 5e-4, kRho = 2500, kE = 5e7, kNu = 0.3, kG = kE / 2.6;
 
-std::string materials() {
-  return fmt::format("[[materials]]\nname = \"g\"\ndensity = {}\nyoungs_modulus = {}\n"
+std::string material(const char* name, double e, double nu, double g) {
+  return fmt::format("[[materials]]\nname = \"{}\"\ndensity = {}\nyoungs_modulus = {}\n"
                      "poisson_ratio = {}\nshear_modulus = {:.17g}\n",
-                     kRho, kE, kNu, kG);
+                     name, kRho, e, nu, g);
+}
+std::string materials() {
+  return material("g", kE, kNu, kG);
 }
 
 // Two equal grains head-on at relative speed v [m/s], surfaces 1 um apart,
-// 2000 steps per Hertz contact time at v, no gravity.
-std::string head_on(double v, double e) {
+// 2000 steps per Hertz contact time at v, no gravity; of materials a and b
+// (given by `mats`).
+std::string head_on(double v, double e, const std::string& mats = materials(), const char* a = "g",
+                    const char* b = "g") {
   return fmt::format("[time]\nduration = {}\nsteps_per_collision = 2000\n"
                      "[gravity]\nvector = [0.0, 0.0, 0.0]\n{}"
                      "[contact]\nnormal = \"hertz\"\nrestitution = {}\nimpact_speed = {}\n"
                      "[[particles]]\nposition = [{:.17g}, 0.0, 0.0]\nvelocity = [{}, 0.0, 0.0]\n"
-                     "radius = {}\nmaterial = \"g\"\n"
+                     "radius = {}\nmaterial = \"{}\"\n"
                      "[[particles]]\nposition = [{:.17g}, 0.0, 0.0]\nvelocity = [{}, 0.0, 0.0]\n"
-                     "radius = {}\nmaterial = \"g\"\n",
-                     1e-6 / v + 4e-4 * std::pow(v, -0.2), materials(), e, v, -(kR + 5e-7), v / 2,
-                     kR, kR + 5e-7, -v / 2, kR);
+                     "radius = {}\nmaterial = \"{}\"\n",
+                     1e-6 / v + 5e-4 * std::pow(v, -0.2), mats, e, v, -(kR + 5e-7), v / 2, kR, a,
+                     kR + 5e-7, -v / 2, kR, b);
 }
 
 struct Impact {
@@ -53,8 +58,8 @@ struct Impact {
   double restitution = 0; // v_out / v_in
 };
 
-Impact collide(double v, double e) {
-  BuiltScene b = build(load_scene_text(head_on(v, e), "head_on.toml"));
+Impact collide(const std::string& scene, double v) {
+  BuiltScene b = build(load_scene_text(scene, "head_on.toml"));
   Simulation& sim = *b.sim;
   const ParticleStore& s = sim.particles();
   const auto overlap = [&] { return 2 * kR - std::fabs(s.x[1] - s.x[0]); };
@@ -82,7 +87,7 @@ TEST(HertzMindlin, HeadOnImpactHasJohnsonsContactTimeAndLargestOverlap) {
   // t_c = 2.94 delta_max / v (the 2.94 as the integral, 2 sqrt(pi) G(7/5)/G(9/10)).
   const double delta_max = std::pow(15 * m_eff * v * v / (16 * e_star * std::sqrt(r_eff)), 0.4);
   const double t_c = 2 * std::sqrt(kPi) * std::tgamma(1.4) / std::tgamma(0.9) * delta_max / v;
-  const Impact i = collide(v, 1.0);
+  const Impact i = collide(head_on(v, 1.0), v);
   EXPECT_NEAR(i.max_overlap / delta_max, 1.0, 1e-4);
   EXPECT_NEAR(i.duration / t_c, 1.0, 1e-3); // 2000 steps per t_c
   EXPECT_NEAR(i.restitution, 1.0, 1e-4);
@@ -91,9 +96,27 @@ TEST(HertzMindlin, HeadOnImpactHasJohnsonsContactTimeAndLargestOverlap) {
 TEST(HertzMindlin, TsujiDampingGivesTheRestitutionAskedAtAnySpeed) {
   for (double e : {0.3, 0.6, 0.9})
     for (double v : {0.2, 2.0}) {
-      const Impact i = collide(v, e);
+      const Impact i = collide(head_on(v, e), v);
       EXPECT_NEAR(i.restitution / e, 1.0, 0.01) << "e = " << e << ", v = " << v;
     }
+}
+
+// A soft grain (E = 20 MPa, nu = 0.25) on a hard one (E = 200 MPa, nu =
+// 0.35): E* = 1 / ((1 - nu_1^2)/E_1 + (1 - nu_2^2)/E_2) (Johnson eq. 4.22),
+// so the pair's contact time and overlap are Johnson's with that E*, and e
+// is still the one asked.
+TEST(HertzMindlin, TwoMaterialsCombineTheirModuliAsJohnsonSays) {
+  const double e1 = 2e7, nu1 = 0.25, e2 = 2e8, nu2 = 0.35, v = 1.0;
+  const std::string mats =
+      material("soft", e1, nu1, e1 / 2.5) + material("hard", e2, nu2, e2 / 2.7);
+  const double m = 4.0 / 3.0 * kPi * kR * kR * kR * kRho;
+  const double e_star = 1 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2);
+  const double delta_max = std::pow(15 * (m / 2) * v * v / (16 * e_star * std::sqrt(kR / 2)), 0.4);
+  const double t_c = 2 * std::sqrt(kPi) * std::tgamma(1.4) / std::tgamma(0.9) * delta_max / v;
+  const Impact i = collide(head_on(v, 1.0, mats, "soft", "hard"), v);
+  EXPECT_NEAR(i.max_overlap / delta_max, 1.0, 1e-4);
+  EXPECT_NEAR(i.duration / t_c, 1.0, 1e-3);
+  EXPECT_NEAR(collide(head_on(v, 0.5, mats, "soft", "hard"), v).restitution / 0.5, 1.0, 0.01);
 }
 
 // The restitution of Tsuji's law by integrating its dimensionless contact

@@ -9,9 +9,9 @@ namespace hf {
 
 // Hertz's elastic sphere contact (Johnson, Contact Mechanics, 1985, sec. 4.2):
 //   F_n = (4/3) E* sqrt(R*) delta^(3/2)   [N],
-// with R* = R_i R_j / (R_i + R_j) (R_i for a wall) and, for two grains (or a
-// grain and a wall) of the scene's one material,
-//   1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j = 2 (1 - nu^2) / E.
+// with R* = R_i R_j / (R_i + R_j) (R_i for a wall) and, for grains of
+// materials i and j (a wall is of its grain's material),
+//   1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j.
 // The stiffness grows with the overlap, so the collision time depends on the
 // impact speed v (Johnson eq. 11.24):
 //   delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5),  t_c = 2.9432 delta_max / v,
@@ -36,8 +36,9 @@ struct NormalHertz {
     double impact_speed;       // [m/s], for the time step only
   };
   static Params make(const ContactInputs& in) {
-    const double nu = in["poisson_ratio"];
-    const double e_star = in["youngs_modulus"] / (2.0 * (1.0 - nu * nu)); // [Pa]
+    const double nu_i = in["poisson_ratio"], nu_j = in.partner("poisson_ratio");
+    const double e_star = 1.0 / ((1.0 - nu_i * nu_i) / in["youngs_modulus"] +
+                                 (1.0 - nu_j * nu_j) / in.partner("youngs_modulus")); // [Pa]
     return {4.0 / 3.0 * e_star, in["impact_speed"]};
   }
   static double spring(const ContactGeom& g, const Params& p) {

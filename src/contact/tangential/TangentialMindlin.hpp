@@ -9,8 +9,8 @@ namespace hf {
 
 // Mindlin's no-slip tangential spring for Hertz contacts (Mindlin, J. Appl.
 // Mech. 16 (1949) 259; Johnson 1985, sec. 7.2): k_t = 8 G* sqrt(R* delta)
-// [N/m], with, for the scene's one material,
-//   1/G* = (2 - nu_i)/G_i + (2 - nu_j)/G_j = 2 (2 - nu) / G,
+// [N/m], with, for grains of materials i and j (a wall is of its grain's),
+//   1/G* = (2 - nu_i)/G_i + (2 - nu_j)/G_j,
 // on the sliding history xi with a Coulomb cap mu |F_n|, as LAMMPS `tangential
 // mindlin` (contact/tangential/CappedSpring.hpp). F_t = -k_t xi uses the
 // current k_t, so F_t follows the contact's stiffness as delta changes (LAMMPS
@@ -36,7 +36,9 @@ struct TangentialMindlin {
     double damping_ratio; // c_t = damping_ratio * c_n [-]
   };
   template <class Normal> static Params make(const ContactInputs& in) {
-    const double g_star = in["shear_modulus"] / (2.0 * (2.0 - in["poisson_ratio"])); // [Pa]
+    const double g_star =
+        1.0 / ((2.0 - in["poisson_ratio"]) / in["shear_modulus"] +
+               (2.0 - in.partner("poisson_ratio")) / in.partner("shear_modulus")); // [Pa]
     return {8.0 * g_star, in["mu"], in["tangential_damping_ratio"]};
   }
   static void force(const ContactGeom& g, const Params& p, double fn, double c_n, double* xi,
