@@ -17,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -185,8 +186,11 @@ std::string scene_sha256(const std::string& file) {
 }
 
 // A kept result must come from the job the plan would run now: the same
-// settings, and (when it was kept with one) the same scene text.
-void check_kept(const fs::path& kept, const PoolJob& job) {
+// settings, and (when it was kept with one) the same scene text. `hashes`
+// holds each scene file's hash once it is read (a plan keeps many seeds of
+// one scene).
+void check_kept(const fs::path& kept, const PoolJob& job,
+                std::map<std::string, std::string>& hashes) {
   const fs::path run = kept / "run.json";
   if (!fs::exists(run)) return; // results of a version that did not keep run.json
   const auto j = read_json_file(run);
@@ -194,7 +198,10 @@ void check_kept(const fs::path& kept, const PoolJob& job) {
     throw RunError(fmt::format("{}: kept with the settings {}, but this plan runs it with {}; "
                                "give --results another folder for this plan",
                                run.string(), j["sets"].dump(), nlohmann::json(job.sets).dump()));
-  if (j.contains("scene_sha256") && j["scene_sha256"] != scene_sha256(job.scene))
+  if (!j.contains("scene_sha256")) return;
+  auto [it, fresh] = hashes.try_emplace(job.scene);
+  if (fresh) it->second = scene_sha256(job.scene);
+  if (j["scene_sha256"] != it->second)
     throw RunError(fmt::format("{}: kept from another text of {}; give --results another folder "
                                "for this scene",
                                run.string(), job.scene));
@@ -205,6 +212,7 @@ std::vector<PoolJob> plan_jobs(const ReproPlan& plan, const std::string& out,
                                const std::string& results,
                                const std::function<std::string(const std::string&)>& scene_file) {
   std::vector<std::pair<double, PoolJob>> jobs;
+  std::map<std::string, std::string> scene_hashes;
   for (const auto& p : plan.points)
     for (int k = 0; k < p.seeds; ++k) {
       const std::int64_t seed = p.first_seed + k;
@@ -217,7 +225,7 @@ std::vector<PoolJob> plan_jobs(const ReproPlan& plan, const std::string& out,
       j.analyze = true;
       const fs::path kept = fs::path(results) / seed_folder(p, seed);
       if (fs::exists(kept / "analysis.json")) {
-        check_kept(kept, j);
+        check_kept(kept, j, scene_hashes);
         continue;
       }
       jobs.emplace_back(p.cost_s, j);
