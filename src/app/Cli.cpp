@@ -112,6 +112,34 @@ void add_run_command(Cli& cli) {
   cli.handlers.emplace_back(cmd, [&cli, o] { run_command(cli, *o); });
 }
 
+namespace {
+
+// `heapflow models`: the contact models' tables, from their declarations.
+void add_models_command(Cli& cli) {
+  auto models_update = std::make_shared<std::string>();
+  auto* models = cli.app.add_subcommand(
+      "models", "Print the contact models and their scene keys (docs/scene-format.md's tables, "
+                "from each model's declaration)");
+  models
+      ->add_option("--update", *models_update,
+                   "Rewrite those tables in FILE (between its contact-models markers)")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
+  cli.handlers.emplace_back(models, [models_update] {
+    if (models_update->empty()) {
+      std::cout << contact_tables_markdown() << "\nmaterial keys:\n" << material_keys_markdown();
+      return;
+    }
+    std::ifstream in(*models_update);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string updated = with_contact_tables(text.str());
+    write_file_atomically(*models_update, updated, "the contact tables");
+  });
+}
+
+} // namespace
+
 void add_inspect_commands(Cli& cli) {
   auto analyze_dir_name = std::make_shared<std::string>();
   auto* analyze = cli.app.add_subcommand(
@@ -166,27 +194,6 @@ void add_inspect_commands(Cli& cli) {
     std::cout << series_table(series->dir, series->names, series->every);
   });
 
-  auto models_update = std::make_shared<std::string>();
-  auto* models = cli.app.add_subcommand(
-      "models", "Print the contact models and their scene keys (docs/scene-format.md's tables, "
-                "from each model's declaration)");
-  models
-      ->add_option("--update", *models_update,
-                   "Rewrite those tables in FILE (between its contact-models markers)")
-      ->type_name("FILE")
-      ->check(CLI::ExistingFile);
-  cli.handlers.emplace_back(models, [models_update] {
-    if (models_update->empty()) {
-      std::cout << contact_tables_markdown() << "\nmaterial keys:\n" << material_keys_markdown();
-      return;
-    }
-    std::ifstream in(*models_update);
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string updated = with_contact_tables(text.str());
-    write_file_atomically(*models_update, updated, "the contact tables");
-  });
-
   auto recover_dir = std::make_shared<std::string>();
   auto* recover = cli.app.add_subcommand(
       "recover", "After a killed run: undo the flush it left unfinished in DIR/run.h5 and make "
@@ -197,6 +204,7 @@ void add_inspect_commands(Cli& cli) {
       ->check(CLI::ExistingDirectory);
   cli.handlers.emplace_back(recover,
                             [recover_dir] { fmt::print("{}\n", recover_run_file(*recover_dir)); });
+  add_models_command(cli);
 }
 
 namespace {

@@ -65,6 +65,46 @@ ReproPlan quick_plan() {
   return p;
 }
 
+// The points that check a lever or a choice of the full plan against the
+// paper channel point they vary (docs/reproduction.md).
+void add_check_points(ReproPlan& p, double per_grain_s) {
+  // The stiffness check at the smallest channel: the paper's k_n takes
+  // sqrt(10) times as many steps, so there it costs least (7e3 grains).
+  ReproPoint stiff = p.points[3];
+  stiff.name = "w10_q120_kn4e4";
+  stiff.sets.push_back("contact.k_n=4e4"); // the paper's; after the levers, so it wins
+  stiff.role = "stiffness";
+  stiff.cost_s *= std::sqrt(10.0); // sqrt(10) times the steps
+  stiff.against = "w10_q120";
+  ReproPoint theta = p.points[0];
+  theta.name = "w10_q225_theta40";
+  theta.sets.push_back("gravity.tilt_deg=40");
+  theta.role = "theta";
+  theta.against = "w10_q225";
+  theta.paper_channel = false;
+  theta.seeds = 2;
+  theta.cost_s = per_grain_s * 13.1e3 * 20;
+  ReproPoint length = p.points[0];
+  length.name = "w10_q225_l150";
+  length.sets.push_back("channel.length=0.6"); // L = 150 R
+  length.role = "length";
+  length.against = "w10_q225";
+  length.paper_channel = false;
+  length.seeds = 2;
+  length.cost_s = per_grain_s * 9.3e3 * 20;
+  // The friction law: the paper's regularised Coulomb force has no spring;
+  // a Cundall-Strack spring (linear_history, k_t = 2/7 k_n) at the cheapest
+  // point says how much the results lean on that choice.
+  ReproPoint friction = p.points[3];
+  friction.name = "w10_q120_history";
+  friction.sets.push_back("contact.tangential=linear_history");
+  friction.role = "friction";
+  friction.against = "w10_q120";
+  friction.cost_s *= 1.1;
+  p.points.insert(p.points.begin() + 4, stiff); // right after the point it checks
+  p.points.insert(p.points.end(), {theta, length, friction});
+}
+
 ReproPlan full_plan() {
   ReproPlan p;
   p.mode = "full";
@@ -112,41 +152,7 @@ ReproPlan full_plan() {
   for (std::size_t k = 0; k < p.points.size(); ++k)
     p.points[k].cost_s = per_grain_s * grains[k] * seconds[k];
   p.points[1].cost_s = 1430;
-  // The stiffness check at the smallest channel: the paper's k_n takes
-  // sqrt(10) times as many steps, so there it costs least (7e3 grains).
-  ReproPoint stiff = p.points[3];
-  stiff.name = "w10_q120_kn4e4";
-  stiff.sets.push_back("contact.k_n=4e4"); // the paper's; after the levers, so it wins
-  stiff.role = "stiffness";
-  stiff.cost_s *= std::sqrt(10.0); // sqrt(10) times the steps
-  stiff.against = "w10_q120";
-  ReproPoint theta = p.points[0];
-  theta.name = "w10_q225_theta40";
-  theta.sets.push_back("gravity.tilt_deg=40");
-  theta.role = "theta";
-  theta.against = "w10_q225";
-  theta.paper_channel = false;
-  theta.seeds = 2;
-  theta.cost_s = per_grain_s * 13.1e3 * 20;
-  ReproPoint length = p.points[0];
-  length.name = "w10_q225_l150";
-  length.sets.push_back("channel.length=0.6"); // L = 150 R
-  length.role = "length";
-  length.against = "w10_q225";
-  length.paper_channel = false;
-  length.seeds = 2;
-  length.cost_s = per_grain_s * 9.3e3 * 20;
-  // The friction law: the paper's regularised Coulomb force has no spring;
-  // a Cundall-Strack spring (linear_history, k_t = 2/7 k_n) at the cheapest
-  // point says how much the results lean on that choice.
-  ReproPoint friction = p.points[3];
-  friction.name = "w10_q120_history";
-  friction.sets.push_back("contact.tangential=linear_history");
-  friction.role = "friction";
-  friction.against = "w10_q120";
-  friction.cost_s *= 1.1;
-  p.points.insert(p.points.begin() + 4, stiff); // right after the point it checks
-  p.points.insert(p.points.end(), {theta, length, friction});
+  add_check_points(p, per_grain_s);
   return p;
 }
 
