@@ -65,42 +65,42 @@ ReproPlan quick_plan() {
   return p;
 }
 
-// The points that check a lever or a choice of the full plan against the
+// A point that checks a lever or a choice of the full plan: `base` with one
+// key set (after the levers, so it wins), judged against `base`.
+ReproPoint check_point(const ReproPoint& base, const std::string& name, const std::string& set,
+                       const std::string& role, double cost_s) {
+  ReproPoint c = base;
+  c.name = name;
+  c.sets.push_back(set);
+  c.role = role;
+  c.against = base.name;
+  c.cost_s = cost_s;
+  return c;
+}
+
+// The points that check the full plan's levers and choices against the
 // paper channel point they vary (docs/reproduction.md).
 void add_check_points(ReproPlan& p, double per_grain_s) {
-  // The stiffness check at the smallest channel: the paper's k_n takes
+  const ReproPoint& w10_q225 = p.points[0];
+  const ReproPoint& w10_q120 = p.points[3];
+  // The stiffness check at the smallest channel (the paper's k_n): it takes
   // sqrt(10) times as many steps, so there it costs least (7e3 grains).
-  ReproPoint stiff = p.points[3];
-  stiff.name = "w10_q120_kn4e4";
-  stiff.sets.push_back("contact.k_n=4e4"); // the paper's; after the levers, so it wins
-  stiff.role = "stiffness";
-  stiff.cost_s *= std::sqrt(10.0); // sqrt(10) times the steps
-  stiff.against = "w10_q120";
-  ReproPoint theta = p.points[0];
-  theta.name = "w10_q225_theta40";
-  theta.sets.push_back("gravity.tilt_deg=40");
-  theta.role = "theta";
-  theta.against = "w10_q225";
-  theta.paper_channel = false;
-  theta.seeds = 2;
-  theta.cost_s = per_grain_s * 13.1e3 * 20;
-  ReproPoint length = p.points[0];
-  length.name = "w10_q225_l150";
-  length.sets.push_back("channel.length=0.6"); // L = 150 R
-  length.role = "length";
-  length.against = "w10_q225";
-  length.paper_channel = false;
-  length.seeds = 2;
-  length.cost_s = per_grain_s * 9.3e3 * 20;
+  const ReproPoint stiff = check_point(w10_q120, "w10_q120_kn4e4", "contact.k_n=4e4", "stiffness",
+                                       w10_q120.cost_s * std::sqrt(10.0));
+  ReproPoint theta = check_point(w10_q225, "w10_q225_theta40", "gravity.tilt_deg=40", "theta",
+                                 per_grain_s * 13.1e3 * 20);
+  ReproPoint length = check_point(w10_q225, "w10_q225_l150", "channel.length=0.6", // L = 150 R
+                                  "length", per_grain_s * 9.3e3 * 20);
+  for (ReproPoint* q : {&theta, &length}) {
+    q->paper_channel = false;
+    q->seeds = 2;
+  }
   // The friction law: the paper's regularised Coulomb force has no spring;
   // a Cundall-Strack spring (linear_history, k_t = 2/7 k_n) at the cheapest
   // point says how much the results lean on that choice.
-  ReproPoint friction = p.points[3];
-  friction.name = "w10_q120_history";
-  friction.sets.push_back("contact.tangential=linear_history");
-  friction.role = "friction";
-  friction.against = "w10_q120";
-  friction.cost_s *= 1.1;
+  const ReproPoint friction =
+      check_point(w10_q120, "w10_q120_history", "contact.tangential=linear_history", "friction",
+                  w10_q120.cost_s * 1.1);
   p.points.insert(p.points.begin() + 4, stiff); // right after the point it checks
   p.points.insert(p.points.end(), {theta, length, friction});
 }
