@@ -50,11 +50,14 @@ inline double kick_drift(const KickArrays& a, double* __restrict x, double* __re
   return dx * dx + dy * dy + dz * dz;
 }
 
-// One thread's rows [begin, end) of the first half; returns the largest
-// squared displacement. The maximum is kept per lane of 8 and taken over the
-// lanes at the end: a maximum does not depend on the order it is taken in, and
-// the lanes let the loop vectorise.
-template <bool Rotation>
+// One thread's rows [begin, end) of the first half, after the last step's
+// second half if Second; returns the largest squared displacement. The
+// maximum is kept per lane of 8 and taken over the lanes at the end: a
+// maximum does not depend on the order it is taken in, and the lanes let the
+// loop vectorise. With Second, each grain gets the same two half kicks in the
+// same order as from two passes (dt/2 each, never one kick of dt), so the
+// result is the same bit for bit, with one pass over the arrays instead of two.
+template <bool Rotation, bool Second>
 double first_half_rows(ParticleStore& s, double dt, const std::vector<double>& ref_x,
                        const std::vector<double>& ref_y, const std::vector<double>& ref_z,
                        std::size_t begin, std::size_t end) {
@@ -68,21 +71,24 @@ double first_half_rows(ParticleStore& s, double dt, const std::vector<double>& r
   for (; i + L <= end; i += L)
 #pragma GCC ivdep
     for (std::size_t l = 0; l < L; ++l) {
+      if constexpr (Second) half_kick<Rotation>(a, i + l, 0.5 * dt);
       const double d2 = kick_drift<Rotation>(a, x, y, z, rx, ry, rz, i + l, dt);
       lane[l] = d2 > lane[l] ? d2 : lane[l];
     }
   double worst = 0;
-  for (; i < end; ++i)
+  for (; i < end; ++i) {
+    if constexpr (Second) half_kick<Rotation>(a, i, 0.5 * dt);
     worst = std::max(worst, kick_drift<Rotation>(a, x, y, z, rx, ry, rz, i, dt));
+  }
   for (double w : lane)
     worst = std::max(worst, w);
   return worst;
 }
-} // namespace
 
-double verlet_first_half(ParticleStore& s, double dt, bool rotation, const std::vector<double>& rx,
-                         const std::vector<double>& ry, const std::vector<double>& rz,
-                         const RowSplit& split) {
+template <bool Second>
+double first_half(ParticleStore& s, double dt, bool rotation, const std::vector<double>& rx,
+                  const std::vector<double>& ry, const std::vector<double>& rz,
+                  const RowSplit& split) {
   const std::size_t n = s.size();
   double worst = 0;
   const int threads = RowSplit::threads(n);
@@ -90,10 +96,23 @@ double verlet_first_half(ParticleStore& s, double dt, bool rotation, const std::
   {
     const auto [begin, end] =
         split.rows(n, std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
-    worst = rotation ? first_half_rows<true>(s, dt, rx, ry, rz, begin, end)
-                     : first_half_rows<false>(s, dt, rx, ry, rz, begin, end);
+    worst = rotation ? first_half_rows<true, Second>(s, dt, rx, ry, rz, begin, end)
+                     : first_half_rows<false, Second>(s, dt, rx, ry, rz, begin, end);
   }
   return worst;
+}
+} // namespace
+
+double verlet_first_half(ParticleStore& s, double dt, bool rotation, const std::vector<double>& rx,
+                         const std::vector<double>& ry, const std::vector<double>& rz,
+                         const RowSplit& split) {
+  return first_half<false>(s, dt, rotation, rx, ry, rz, split);
+}
+
+double verlet_second_then_first(ParticleStore& s, double dt, bool rotation,
+                                const std::vector<double>& rx, const std::vector<double>& ry,
+                                const std::vector<double>& rz, const RowSplit& split) {
+  return first_half<true>(s, dt, rotation, rx, ry, rz, split);
 }
 
 void verlet_second_half(ParticleStore& s, double dt, bool rotation, const RowSplit& split) {

@@ -163,9 +163,15 @@ template <bool Profile> void Simulation::step_impl(std::int64_t n) {
   const double trigger = 0.25 * m_skin * m_skin;
   Clock::time_point t;
   if constexpr (Profile) t = Clock::now();
+  // A step's second half and the next step's first half run as one pass
+  // when nothing comes between them: not at the last step of the call (the
+  // caller sees the grains whole), and not before boundaries apply.
+  double moved = 0; // [m^2] the largest squared displacement since the rebuild
+  bool first_half_done = false;
   for (std::int64_t k = 0; k < n; ++k) {
-    const double moved = verlet_first_half(m_store, m_dt, m_rotation, m_ref_x, m_ref_y, m_ref_z,
-                                           m_contact->row_split());
+    if (!first_half_done)
+      moved = verlet_first_half(m_store, m_dt, m_rotation, m_ref_x, m_ref_y, m_ref_z,
+                                m_contact->row_split());
     if (m_walls_moving) advance_walls();
     if constexpr (Profile) m_profile.integrate += lap(t);
     if (moved > trigger || (m_wall_travel > 0 && std::sqrt(moved) + m_wall_travel > 0.5 * m_skin)) {
@@ -180,11 +186,17 @@ template <bool Profile> void Simulation::step_impl(std::int64_t n) {
     if constexpr (Profile) m_profile.pair_forces += lap(t);
     m_contact->reduce_forces(m_store, ctx);
     if constexpr (Profile) m_profile.reduce_walls += lap(t);
-    verlet_second_half(m_store, m_dt, m_rotation, m_contact->row_split());
     ++m_step;
     m_time = static_cast<double>(m_step) * m_dt;
+    const bool boundaries_due = !m_boundaries.empty() && m_step % m_boundary_every == 0;
+    first_half_done = k + 1 < n && !boundaries_due;
+    if (first_half_done)
+      moved = verlet_second_then_first(m_store, m_dt, m_rotation, m_ref_x, m_ref_y, m_ref_z,
+                                       m_contact->row_split());
+    else
+      verlet_second_half(m_store, m_dt, m_rotation, m_contact->row_split());
     if constexpr (Profile) m_profile.integrate += lap(t);
-    if (!m_boundaries.empty() && m_step % m_boundary_every == 0) {
+    if (boundaries_due) {
       apply_boundaries();
       if constexpr (Profile) m_profile.boundaries += lap(t);
     }

@@ -78,6 +78,39 @@ TEST(VelocityVerlet, SecondHalfKicksAgain) {
   }
 }
 
+// The fused pass must give the two passes' result bit for bit (two half
+// kicks of dt/2, not one of dt: (v + a) + a and v + 2a differ in the last bit
+// for most v), with and without rotation, in the 8-wide loop and its tail.
+TEST(VelocityVerlet, SecondThenFirstInOnePassIsBothPassesBitForBit) {
+  for (const bool rotation : {true, false}) {
+    ParticleStore fused = grains();
+    for (std::size_t i = 0; i < kGrains; ++i) { // velocities whose last bits a 2a kick would change
+      fused.vx[i] = 0.1 + 1.37e-3 * std::sqrt(double(i + 2));
+      fused.fx[i] = 1e-4 * std::sqrt(i + 1.3); // [N] (6 of the 21 tell the kicks apart)
+      fused.wy[i] = 2.0 + 3.1e-2 * std::sqrt(double(i + 3));
+    }
+    ParticleStore apart = fused, one_kick = fused;
+    std::vector<double> rx = fused.x, ry = fused.y, rz = fused.z;
+    rz[kGrains - 1] -= 2e-6; // the largest displacement in the tail
+    verlet_second_half(apart, kDt, rotation);
+    const double apart_worst = verlet_first_half(apart, kDt, rotation, rx, ry, rz);
+    const double fused_worst = verlet_second_then_first(fused, kDt, rotation, rx, ry, rz);
+    EXPECT_EQ(fused_worst, apart_worst);
+    std::size_t differs_from_one_kick = 0;
+    for (std::size_t i = 0; i < kGrains; ++i) {
+      EXPECT_EQ(fused.vx[i], apart.vx[i]) << i;
+      EXPECT_EQ(fused.vz[i], apart.vz[i]) << i;
+      EXPECT_EQ(fused.x[i], apart.x[i]) << i;
+      EXPECT_EQ(fused.z[i], apart.z[i]) << i;
+      EXPECT_EQ(fused.wy[i], apart.wy[i]) << i;
+      const double kick = kDt * one_kick.inv_mass[i]; // one kick of dt [s/kg]
+      differs_from_one_kick += fused.vx[i] != one_kick.vx[i] + kick * one_kick.fx[i];
+    }
+    // The check above could not tell the two kinds of kick apart otherwise.
+    EXPECT_GT(differs_from_one_kick, 0u) << "no grain tells two half kicks from one";
+  }
+}
+
 TEST(VelocityVerlet, LargestDisplacementWhereverItIs) {
   for (std::size_t far = 0; far < kGrains; ++far) {
     ParticleStore s = grains();
