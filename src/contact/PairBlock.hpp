@@ -137,6 +137,8 @@ void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& pa
   double* __restrict rx = b.rx.data(), * __restrict ry = b.ry.data(), * __restrict rz = b.rz.data();
   const std::uint32_t* __restrict kind = b.pair_kind.data();
   (void)table, (void)kind; // laws per material only
+  // The law's loop: checked by scripts/check-vectorised (in CI), as it
+  // silently stopped vectorising twice.
 #pragma GCC ivdep
   for (int c = 0; c < count; ++c) {
     const double r = std::sqrt(rsq[c]);
