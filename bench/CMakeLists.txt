@@ -1,5 +1,5 @@
 add_executable(bench_dense_bed bench_dense_bed.cpp)
-target_link_libraries(bench_dense_bed PRIVATE hf_scene)
+target_link_libraries(bench_dense_bed PRIVATE hf_scene CLI11::CLI11)
 target_compile_definitions(bench_dense_bed PRIVATE HEAPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(HEAPFLOW_RENDER)

@@ -12,12 +12,12 @@
 #include "contact/Restitution.hpp"
 #include "scene/Build.hpp"
 
+#include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <omp.h>
 
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <optional>
 #include <string>
 
@@ -119,14 +119,18 @@ void print_scaling(const SceneSpec& spec, const DerivedQuantities& derived,
 }
 
 int main(int argc, char** argv) {
+  CLI::App app{"Dense-bed throughput on 1 and 2 threads, and the cost per grain from 1e3 to 1e6 "
+               "grains (a settled bed of scenes/bench_bed.toml)"};
   std::int64_t steps = 5000, settle_steps = 200000;
-  bool scaling_only = false; // --scaling-only: settle, then the scaling table alone
-  for (int k = 1; k < argc; ++k) {
-    if (!std::strcmp(argv[k], "--scaling-only")) scaling_only = true;
-    if (k + 1 < argc && !std::strcmp(argv[k], "--steps")) steps = std::stoll(argv[++k]);
-    if (k + 1 < argc && !std::strcmp(argv[k], "--settle-steps"))
-      settle_steps = std::stoll(argv[++k]);
-  }
+  bool scaling_only = false;
+  app.add_option("--steps", steps,
+                 "Timed steps on the 20,000-grain bed (the scaling table runs "
+                 "steps x 2e4 / N at N grains, 200 at least)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--settle-steps", settle_steps, "At most this many steps to pour the bed")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--scaling-only", scaling_only, "Settle, then print the scaling table alone");
+  CLI11_PARSE(app, argc, argv);
   const std::string scene = std::string(HEAPFLOW_SOURCE_DIR) + "/scenes/bench_bed.toml";
   const SceneSpec spec = load_scene(scene);
   const BuiltScene bench = build(spec);
