@@ -19,7 +19,8 @@ double verlet_first_half(ParticleStore& s, double dt, bool rotation,
                          const std::vector<double>& ref_z, const RowSplit& split = {});
 // verlet_second_half, then the next step's verlet_first_half, in one pass
 // over the grains: the same result bit for bit, for the steps between which
-// nothing else touches the grains (about 160 bytes per grain less traffic).
+// nothing else touches the grains (v, w, F, T, 1/m and 1/I are read once
+// instead of twice, and v and w written once).
 double verlet_second_then_first(ParticleStore& s, double dt, bool rotation,
                                 const std::vector<double>& ref_x, const std::vector<double>& ref_y,
                                 const std::vector<double>& ref_z, const RowSplit& split = {});
