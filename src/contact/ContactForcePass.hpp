@@ -241,8 +241,13 @@ private:
   // block, and the block through the law whenever it is full: four or eight
   // pairs at a time across the rows in a wide build, row by row otherwise
   // (contact/PairKernel.hpp). The same contacts in the same order either way.
-  void pass_group(const RowTestIn& in, std::size_t grp, std::size_t begin, std::size_t end,
-                  std::unique_ptr<PairBlock<Law>>& block, RowTestOut& out, double dt) {
+  // Not inlined: inlined into the pass's parallel region, GCC 12 left the law's
+  // loop of the 8 laws with a tangential spring and a rolling model
+  // unvectorised ("control flow in loop"); out of line, all 12 laws of
+  // PassTangentialCundallStrack.cpp vectorise (scripts/check-vectorised).
+  [[gnu::noinline]] void pass_group(const RowTestIn& in, std::size_t grp, std::size_t begin,
+                                    std::size_t end, std::unique_ptr<PairBlock<Law>>& block,
+                                    RowTestOut& out, double dt) {
     const PairList& pl = *in.pl;
     std::uint32_t cross = m_group_cross_start[grp];
     int count = 0;
