@@ -7,7 +7,9 @@
 // The bed is poured at k_n = 1e3 N/m until its kinetic energy is below 1e-8 J
 // and then relaxed at the benchmark law (as ../shared/peers/bench/in.settle.lmp).
 //
-// Usage: bench_dense_bed [--steps N] [--settle-steps N] [--scaling-only]
+// Usage: bench_dense_bed [--steps N] [--settle-steps N] [--scaling-only] [--mixed]
+// --mixed times each size of the scaling table also with the pair law in
+// float ([numerics] precision = "mixed"), on the same settled bed.
 #include "contact/Registry.hpp"
 #include "contact/Restitution.hpp"
 #include "scene/Build.hpp"
@@ -35,7 +37,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantities& d,
                                      const ParticleStore& store, double length_x,
                                      std::optional<std::string> tangential = std::nullopt,
-                                     bool side_walls = true) {
+                                     bool side_walls = true, bool mixed = false) {
   SimulationSetup setup;
   // Positions, velocities, radii and masses carry over (contact history does not).
   for (std::size_t i = 0; i < store.size(); ++i) {
@@ -57,6 +59,7 @@ std::unique_ptr<Simulation> with_law(const SceneSpec& spec, const DerivedQuantit
   setup.sort_every = spec.sort_every;
   ContactChoice choice = spec.contact.choice;
   if (tangential) choice.tangential = *tangential;
+  choice.mixed_precision = mixed;
   setup.contact = make_contact_pass(choice, spec.contact.inputs, false, !setup.walls.empty());
   return std::make_unique<Simulation>(std::move(setup));
 }
@@ -92,9 +95,9 @@ ParticleStore reshape(const ParticleStore& bed, double box_x, double cut, int ti
 // size runs steps x 2e4 / N steps (200 at least), so every size does about
 // the same work.
 void print_scaling(const SceneSpec& spec, const DerivedQuantities& derived,
-                   const ParticleStore& bed, std::int64_t steps) {
+                   const ParticleStore& bed, std::int64_t steps, bool with_mixed) {
   fmt::print("\nscaling (2 threads): time per particle-step\n");
-  fmt::print("{:>10} {:>10} {:>16} {:>9} {:>9} {:>9} {:>9}\n", "grains", "steps",
+  fmt::print("{:>10} {:>7} {:>10} {:>16} {:>9} {:>9} {:>9} {:>9}\n", "grains", "law", "steps",
              "ns/particle-step", "pairs", "walls", "verlet", "rebuilds");
   struct Size {
     double cut;
@@ -102,19 +105,23 @@ void print_scaling(const SceneSpec& spec, const DerivedQuantities& derived,
   };
   for (const Size sz : {Size{0.002, 1}, Size{0.02, 1}, Size{0.04, 5}, Size{0.04, 50}}) {
     ParticleStore shaped = reshape(bed, 0.04, sz.cut, sz.tiles);
-    auto run = with_law(spec, derived, shaped, sz.tiles > 1 ? 0.04 * sz.tiles : 0.04);
-    const std::size_t m = run->particles().size();
-    const std::int64_t k =
-        std::max<std::int64_t>(200, steps * 20000 / static_cast<std::int64_t>(m));
-    const double wall = time_steps(*run, k, 2, true);
-    // Where the time goes, in ns per particle-step: the pair forces, the
-    // reduction with the wall contacts, the integration, and the rebuilds
-    // (grid, sort, lists, history) with their count.
-    const StepProfile& p = run->profile();
-    const double per = 1e9 / (static_cast<double>(m) * static_cast<double>(k));
-    fmt::print("{:>10} {:>10} {:>16.1f} {:>9.1f} {:>9.1f} {:>9.1f} {:>5.1f} ({})\n", m, k,
-               wall * per, p.pair_forces * per, p.reduce_walls * per, p.integrate * per,
-               p.neighbor * per, p.rebuilds);
+    for (const bool mixed : {false, true}) {
+      if (mixed && !with_mixed) continue;
+      auto run = with_law(spec, derived, shaped, sz.tiles > 1 ? 0.04 * sz.tiles : 0.04,
+                          std::nullopt, true, mixed);
+      const std::size_t m = run->particles().size();
+      const std::int64_t k =
+          std::max<std::int64_t>(200, steps * 20000 / static_cast<std::int64_t>(m));
+      const double wall = time_steps(*run, k, 2, true);
+      // Where the time goes, in ns per particle-step: the pair forces, the
+      // reduction with the wall contacts, the integration, and the rebuilds
+      // (grid, sort, lists, history) with their count.
+      const StepProfile& p = run->profile();
+      const double per = 1e9 / (static_cast<double>(m) * static_cast<double>(k));
+      fmt::print("{:>10} {:>7} {:>10} {:>16.1f} {:>9.1f} {:>9.1f} {:>9.1f} {:>5.1f} ({})\n", m,
+                 mixed ? "mixed" : "double", k, wall * per, p.pair_forces * per,
+                 p.reduce_walls * per, p.integrate * per, p.neighbor * per, p.rebuilds);
+    }
   }
 }
 
@@ -122,7 +129,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Dense-bed throughput on 1 and 2 threads, and the cost per grain from 1e3 to 1e6 "
                "grains (a settled bed of scenes/bench_bed.toml)"};
   std::int64_t steps = 5000, settle_steps = 200000;
-  bool scaling_only = false;
+  bool scaling_only = false, with_mixed = false;
   app.add_option("--steps", steps,
                  "Timed steps on the 20,000-grain bed (the scaling table runs "
                  "steps x 2e4 / N at N grains, 200 at least)")
@@ -130,6 +137,8 @@ int main(int argc, char** argv) {
   app.add_option("--settle-steps", settle_steps, "At most this many steps to pour the bed")
       ->check(CLI::PositiveNumber);
   app.add_flag("--scaling-only", scaling_only, "Settle, then print the scaling table alone");
+  app.add_flag("--mixed", with_mixed,
+               "Time each size of the scaling table also with [numerics] precision = \"mixed\"");
   CLI11_PARSE(app, argc, argv);
   const std::string scene = std::string(HEAPFLOW_SOURCE_DIR) + "/scenes/bench_bed.toml";
   const SceneSpec spec = load_scene(scene);
@@ -177,7 +186,7 @@ int main(int argc, char** argv) {
              seconds_since(t_settle), top * 1e3, vmax);
 
   if (scaling_only) {
-    print_scaling(spec, bench.derived, sim->particles(), steps);
+    print_scaling(spec, bench.derived, sim->particles(), steps, with_mixed);
     return 0;
   }
   const std::size_t n = sim->particles().size();
@@ -246,6 +255,6 @@ int main(int argc, char** argv) {
     fmt::print("{:>44} {:>16.1f}\n", e.name, wall / (static_cast<double>(n) * steps) * 1e9);
   }
 
-  print_scaling(spec, bench.derived, sim->particles(), steps);
+  print_scaling(spec, bench.derived, sim->particles(), steps, with_mixed);
   return 0;
 }

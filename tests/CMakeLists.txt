@@ -46,7 +46,8 @@ heapflow_test(physics_tests 1 BINARY LIBS hf_app
               SOURCES physics/CollisionTest.cpp physics/SlideToRollTest.cpp
                       physics/ConservationTest.cpp physics/HistoryTest.cpp
                       physics/SettleBoxTest.cpp physics/RollingResistanceTest.cpp
-                      physics/HopperTest.cpp physics/HardCaseTest.cpp physics/MovingWallTest.cpp)
+                      physics/HopperTest.cpp physics/HardCaseTest.cpp physics/MovingWallTest.cpp
+                      physics/MixedPrecisionTest.cpp)
 heapflow_test(app_tests 1 BINARY LIBS hf_app
               SOURCES app/BadSceneTest.cpp app/CommandLineTest.cpp app/SteerTest.cpp
                       app/EnsembleTest.cpp app/VerdictTest.cpp app/ReproducePlanTest.cpp
@@ -210,4 +211,16 @@ set_tests_properties(HardCase.DensePileAtRestSteps0To1e5 PROPERTIES
                      FIXTURES_SETUP dense_pile_half PROCESSORS 2 TIMEOUT 400)
 set_tests_properties(HardCase.DensePileAtRestSteps1e5To2e5 PROPERTIES
                      FIXTURES_REQUIRED "dense_pile_poured;dense_pile;dense_pile_half"
+                     PROCESSORS 2 TIMEOUT 400)
+# The same 2e5 steps at rest from the settled pile with the pair law in float
+# ([numerics] precision = "mixed", docs/precision.md).
+add_test(NAME HardCase.DensePileMixedAtRestSteps0To1e5
+         COMMAND pile_tests --gtest_filter=DensePile.MixedAtRestFirstHalf)
+add_test(NAME HardCase.DensePileMixedAtRestSteps1e5To2e5
+         COMMAND pile_tests --gtest_filter=DensePile.MixedAtRestSecondHalf)
+set_tests_properties(HardCase.DensePileMixedAtRestSteps0To1e5 PROPERTIES
+                     FIXTURES_REQUIRED "dense_pile_poured;dense_pile"
+                     FIXTURES_SETUP dense_pile_half_mixed PROCESSORS 2 TIMEOUT 400)
+set_tests_properties(HardCase.DensePileMixedAtRestSteps1e5To2e5 PROPERTIES
+                     FIXTURES_REQUIRED "dense_pile_poured;dense_pile;dense_pile_half_mixed"
                      PROCESSORS 2 TIMEOUT 400)

@@ -22,6 +22,7 @@
 #include <memory>
 #include <omp.h>
 #include <ostream>
+#include <type_traits>
 
 namespace hf {
 
@@ -30,9 +31,12 @@ public:
   using Params = typename Law::Params;
   // table: the law's parameters per pair of materials (i, j) at i M + j
   // (ContactLaw::make_table); one entry for a law that reads no material key.
-  explicit ContactForcePass(std::vector<Params> table)
+  // mixed: the pair contacts' law and history in float (evaluate_block with R =
+  // float, docs/precision.md); walls stay double.
+  ContactForcePass(std::vector<Params> table, bool mixed)
       : m_params(table.at(0)), m_table(std::move(table)),
-        m_materials(static_cast<std::uint32_t>(std::lround(std::sqrt(double(m_table.size()))))) {}
+        m_materials(static_cast<std::uint32_t>(std::lround(std::sqrt(double(m_table.size()))))),
+        m_mixed(mixed) {}
 
   void compute_pair_forces(ParticleStore& s, const ForceContext& ctx) override {
     pair_pass(s, ctx);
@@ -44,7 +48,10 @@ public:
                      const std::vector<std::uint32_t>& new_to_old) override {
     m_indexed = false; // the pairs and their buffer slots are renumbered
     if constexpr (H > 0) {
-      m_pair_history = carry_pairs(old_pairs, new_pairs, new_to_old);
+      if (m_mixed)
+        m_pair_history_f = carry_pairs(m_pair_history_f, old_pairs, new_pairs, new_to_old);
+      else
+        m_pair_history = carry_pairs(m_pair_history, old_pairs, new_pairs, new_to_old);
       if constexpr (Walls) m_wall_history = carry_walls(old_walls, new_walls, new_to_old);
     }
   }
@@ -54,7 +61,8 @@ public:
   std::vector<std::string> passes() const override {
     std::vector<std::string> out;
     out.push_back(std::string("pair contacts [") + Law::name() + "]" +
-                  (Periodic ? " with periodic images" : ""));
+                  (Periodic ? " with periodic images" : "") +
+                  (m_mixed ? " in mixed precision (float law and history)" : ""));
     if constexpr (Walls) out.push_back(std::string("wall contacts [") + Law::name() + "]");
     out.push_back(std::string("force reduction: gravity + contacts") +
                   (Law::produces_torque ? " + torques" : ""));
@@ -78,7 +86,8 @@ public:
   }
   int history_per_contact() const override { return H; }
   std::size_t history_bytes() const override {
-    return (m_pair_history.capacity() + m_wall_history.capacity()) * sizeof(double);
+    return (m_pair_history.capacity() + m_wall_history.capacity()) * sizeof(double) +
+           m_pair_history_f.capacity() * sizeof(float);
   }
   std::size_t buffer_bytes() const override {
     return m_buffer.capacity() * sizeof(double) + m_touching.capacity() +
@@ -90,13 +99,22 @@ public:
                sizeof(std::uint32_t);
   }
 
+  // A checkpoint holds the history in double in either precision (a float
+  // converts to double and back exactly), so it resumes in either.
   void write_history(std::ostream& out) const override {
-    write_vector(out, m_pair_history);
+    if (m_mixed)
+      write_vector(out, std::vector<double>(m_pair_history_f.begin(), m_pair_history_f.end()));
+    else
+      write_vector(out, m_pair_history);
     write_vector(out, m_wall_history);
   }
   void read_history(std::istream& in) override {
     m_indexed = false;
     read_vector(in, m_pair_history);
+    if (m_mixed) {
+      m_pair_history_f.assign(m_pair_history.begin(), m_pair_history.end());
+      m_pair_history = {};
+    }
     read_vector(in, m_wall_history);
   }
 
@@ -124,8 +142,11 @@ private:
   // Stages 1b to 3: the block's kinematics gathered, the law over the block,
   // each contact's history home, and its loads added up in list order
   // (contact/PairScatter.hpp).
+  // Hist: the history's storage, double or (mixed precision) float; the law
+  // runs in float with float history.
+  template <class Hist>
   void flush(const PairList& pl, double lx, double ly, PairBlock<Law>& b, int count,
-             double* __restrict buffer, double* __restrict history, double dt) {
+             double* __restrict buffer, Hist* __restrict history, double dt) {
     const GrainPos* __restrict pos = m_pos.data();
     {
       const PairLanes<Law> lanes(b);
@@ -159,16 +180,16 @@ private:
       if (m_materials > 1) {
         for (int c = 0; c < count; ++c)
           b.pair_kind[c] = m_material[b.lo[c]] * m_materials + m_material[b.hi[c]];
-        evaluate_block<Law, true>(b, count, m_params, m_table.data(), dt);
+        evaluate<Hist, true>(b, count, dt);
       } else {
-        evaluate_block<Law>(b, count, m_params, m_table.data(), dt);
+        evaluate<Hist, false>(b, count, dt);
       }
     } else {
-      evaluate_block<Law>(b, count, m_params, m_table.data(), dt);
+      evaluate<Hist, false>(b, count, dt);
     }
     for (int c = 0; c < count; ++c)
       for (int q = 0; q < H; ++q)
-        history[std::size_t(b.entry[c]) * H + q] = b.history[q][c];
+        history[std::size_t(b.entry[c]) * H + q] = static_cast<Hist>(b.history[q][c]);
     // One flat loop over the contacts (rows are a few contacts long, so a loop
     // per row would mispredict its exit at every row). A row's contacts are
     // consecutive and its partners come later in the list, so adding each
@@ -181,6 +202,11 @@ private:
       for (int c = 0; c < count; ++c)
         scatter_contact<Law>(b, c, to);
     }
+  }
+
+  // Stage 2, in the scene's precision (float history: the law in float).
+  template <class Hist, bool PerPair> void evaluate(PairBlock<Law>& b, int count, double dt) const {
+    evaluate_block<Law, PerPair, Hist>(b, count, m_params, m_table.data(), dt);
   }
 
   // Rows per group: a function of the particle count only (see the top).
@@ -242,12 +268,14 @@ private:
   // pairs at a time across the rows in a wide build, row by row otherwise
   // (contact/PairKernel.hpp). The same contacts in the same order either way.
   // Not inlined: inlined into the pass's parallel region, GCC 12 left the law's
-  // loop of the 8 laws with a tangential spring and a rolling model
-  // unvectorised ("control flow in loop"); out of line, all 12 laws of
-  // PassTangentialCundallStrack.cpp vectorise (scripts/check-vectorised).
+  // loop of the 8 laws with a tangential spring and a rolling model scalar
+  // ("control flow in loop"), and with one instantiation per history
+  // precision 6 of the 14 loops of PassTangentialCoulombViscous.cpp too; out
+  // of line, all vectorise (scripts/check-vectorised).
+  template <class Hist>
   [[gnu::noinline]] void pass_group(const RowTestIn& in, std::size_t grp, std::size_t begin,
                                     std::size_t end, std::unique_ptr<PairBlock<Law>>& block,
-                                    RowTestOut& out, double dt) {
+                                    RowTestOut& out, Hist* history, double dt) {
     const PairList& pl = *in.pl;
     std::uint32_t cross = m_group_cross_start[grp];
     int count = 0;
@@ -259,7 +287,7 @@ private:
         count = PairKernel::test_pairs<Periodic, B, H>(in, m_pair_rows, k, k_end, r, cross, out,
                                                        count, block->capacity);
         if (k >= k_end) break;
-        flush(pl, in.lx, in.ly, *block, count, out.buffer, out.history, dt);
+        flush(pl, in.lx, in.ly, *block, count, out.buffer, history, dt);
         count = 0;
       }
     } else {
@@ -267,7 +295,7 @@ private:
         const std::uint32_t row_begin = pl.row_start[i], row_end = pl.row_start[i + 1];
         const int row_length = static_cast<int>(row_end - row_begin);
         if (count + row_length > block->capacity) {
-          flush(pl, in.lx, in.ly, *block, count, out.buffer, out.history, dt);
+          flush(pl, in.lx, in.ly, *block, count, out.buffer, history, dt);
           count = 0;
           if (row_length > block->capacity) { // a big grain among small ones
             block = std::make_unique<PairBlock<Law>>(row_length);
@@ -280,20 +308,26 @@ private:
         count = test_row_scalar<Periodic, B, H>(in, row, row_begin, row_end, cross, out, count);
       }
     }
-    flush(pl, in.lx, in.ly, *block, count, out.buffer, out.history, dt);
+    flush(pl, in.lx, in.ly, *block, count, out.buffer, history, dt);
   }
 
   void pair_pass(ParticleStore& s, const ForceContext& ctx) {
     const PairList& pl = *ctx.pairs;
     const std::size_t n = s.size();
-    if constexpr (H > 0) m_pair_history.resize(pl.pairs() * H, 0.0);
+    if constexpr (H > 0) {
+      if (m_mixed)
+        m_pair_history_f.resize(pl.pairs() * H, 0.0f);
+      else
+        m_pair_history.resize(pl.pairs() * H, 0.0);
+    }
     if (!m_indexed || m_cross_rev_start.size() != n + 1) index_cross_pairs(pl, n);
     m_material = s.material.data();
     const double lx = ctx.box.length_x(), ly = ctx.box.length_y();
     const double dt = ctx.dt;
     const Vec3 g = ctx.gravity;
     double* buffer = m_buffer.data();
-    double* history = m_pair_history.data();
+    double* history = m_mixed ? nullptr : m_pair_history.data();
+    float* history_f = m_mixed ? m_pair_history_f.data() : nullptr;
     std::uint8_t* touching = m_touching.data();
     const std::size_t rows = group_rows(n), groups = group_count(n);
     const int threads = RowSplit::threads(n);
@@ -320,8 +354,13 @@ private:
       }
 #pragma omp barrier
       std::unique_ptr<PairBlock<Law>>& block = m_blocks[t];
-      RowTestOut out{
-          block->entry.data(), block->lo.data(), block->slot.data(), touching, history, buffer};
+      RowTestOut out{block->entry.data(),
+                     block->lo.data(),
+                     block->slot.data(),
+                     touching,
+                     history,
+                     history_f,
+                     buffer};
       // Each thread takes a contiguous run of groups, about its share of the
       // time the groups took at the last passes: mostly the same run from step
       // to step, so its grains stay in its core's cache.
@@ -339,7 +378,10 @@ private:
           m_load[i].fz = s.mass[i] * g.z();
         }
         const double started = omp_get_wtime();
-        pass_group(in, grp, begin, end, block, out, dt);
+        if (m_mixed)
+          pass_group(in, grp, begin, end, block, out, history_f, dt);
+        else
+          pass_group(in, grp, begin, end, block, out, history, dt);
         // Smoothed, so that one slow step (another process) does not swing the split.
         m_group_time[grp] = 0.5 * m_group_time[grp] + 0.5 * (omp_get_wtime() - started);
       }
@@ -477,10 +519,12 @@ private:
   }
 
   // History of i relative to j; swapping the roles of the two flips its sign.
-  std::vector<double> carry_pairs(const PairList& old_pairs, const PairList& new_pairs,
-                                  const std::vector<std::uint32_t>& new_to_old) const {
-    std::vector<double> fresh(new_pairs.pairs() * H, 0.0);
-    if (m_pair_history.size() != old_pairs.pairs() * H) return fresh;
+  template <class Hist>
+  static std::vector<Hist> carry_pairs(const std::vector<Hist>& history, const PairList& old_pairs,
+                                       const PairList& new_pairs,
+                                       const std::vector<std::uint32_t>& new_to_old) {
+    std::vector<Hist> fresh(new_pairs.pairs() * H, Hist(0));
+    if (history.size() != old_pairs.pairs() * H) return fresh;
     const std::size_t n = new_pairs.row_start.size() - 1;
     const std::size_t old_n = old_pairs.row_start.size() - 1;
     constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
@@ -490,12 +534,12 @@ private:
         const std::uint32_t a = new_to_old[i], b = new_to_old[new_pairs.partner[k]];
         if (a == none || b == none) continue;
         const std::uint32_t row = a < b ? a : b, other = a < b ? b : a;
-        const double sign = a < b ? 1.0 : -1.0;
+        const Hist sign = a < b ? Hist(1) : Hist(-1);
         if (row >= old_n) continue;
         for (std::uint32_t q = old_pairs.row_start[row]; q < old_pairs.row_start[row + 1]; ++q) {
           if (old_pairs.partner[q] != other) continue;
           for (int c = 0; c < H; ++c)
-            fresh[std::size_t(k) * H + c] = sign * m_pair_history[std::size_t(q) * H + c];
+            fresh[std::size_t(k) * H + c] = sign * history[std::size_t(q) * H + c];
           break;
         }
       }
@@ -543,9 +587,10 @@ private:
     return m_params;
   }
 
-  Params m_params;                                // m_table[0]
-  std::vector<Params> m_table;                    // per pair of materials (Law::per_material)
-  std::uint32_t m_materials;                      // M
+  Params m_params;             // m_table[0]
+  std::vector<Params> m_table; // per pair of materials (Law::per_material)
+  std::uint32_t m_materials;   // M
+  bool m_mixed;                // the pair law in float ([numerics] precision = "mixed")
   const std::uint16_t* m_material = nullptr;      // the grains' materials, this pass
   bool m_indexed = false;                         // the cross-group index fits the lists
   std::vector<double> m_buffer;                   // B doubles per cross-group pair
@@ -563,7 +608,8 @@ private:
   std::vector<GrainMotion> m_motion;            // velocities and inverse masses, the same
   std::vector<Load> m_load;                     // each grain's load as the pair pass adds it up
   std::vector<std::unique_ptr<PairBlock<Law>>> m_blocks; // one per thread
-  std::vector<double> m_pair_history;
+  std::vector<double> m_pair_history;                    // H per pair of the list, in double
+  std::vector<float> m_pair_history_f; // the same in mixed precision (docs/precision.md)
   std::vector<double> m_wall_history;
 };
 

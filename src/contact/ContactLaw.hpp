@@ -87,17 +87,20 @@ struct ContactLaw {
   }
 
   // Force on i for one contact in overlap. history points at history_size
-  // doubles (tangential first, then rolling), or is null when there are none.
-  static void evaluate(const ContactGeom& g, const Params& p, double* history, ContactForce& out) {
-    const double c_n = Damping::coefficient(g, p.damping); // [kg/s]
+  // numbers (tangential first, then rolling), or is null when there are none.
+  // R is the arithmetic: double, or float in the mixed-precision pair pass.
+  template <class R>
+  static void evaluate(const BasicContactGeom<R>& g, const Params& p, R* history,
+                       BasicContactForce<R>& out) {
+    const R c_n = Damping::coefficient(g, p.damping); // [kg/s]
     // F_n = k_n delta + c_n d(delta)/dt, d(delta)/dt = -v_n [N]
-    double fn = Normal::spring(g, p.normal) - c_n * g.vn;
-    if constexpr (Normal::clips) fn = std::max(fn, 0.0);
+    R fn = Normal::spring(g, p.normal) - c_n * g.vn;
+    if constexpr (Normal::clips) fn = std::max(fn, R(0));
     out.fx = fn * g.nx;
     out.fy = fn * g.ny;
     out.fz = fn * g.nz;
     if constexpr (Tangential::enabled) {
-      double tx, ty, tz;
+      R tx, ty, tz;
       Tangential::force(g, p.tangential, fn, c_n, history, tx, ty, tz);
       out.fx += tx;
       out.fy += ty;

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace hf {
@@ -115,8 +116,15 @@ template <class Law> struct PairLanes {
 
 // Stage 2: the law over the block's first `count` contacts (all of them touch),
 // with `params`, or with table[pair_kind] when PerPair (a law per material in
-// a scene of several materials).
-template <class Law, bool PerPair = false>
+// a scene of several materials). R is the law's arithmetic: double, or float
+// in mixed precision (docs/precision.md). The block's lanes are double either
+// way (positions and their differences were formed in double by the gather);
+// in float each contact's numbers are rounded to float once, and the law runs
+// on twice the lanes per vector. There the overlap is formed without
+// cancellation, delta = (S^2 - r^2) / (S + r) with S^2 - r^2 in double
+// (S = R_lo + R_hi), so that it keeps float's relative precision however
+// small it is; forces are summed in double by the scatter.
+template <class Law, bool PerPair = false, class R = double>
 void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& params,
                     const typename Law::Params* table, double dt) {
   constexpr int H = Law::history_size;
@@ -137,38 +145,47 @@ void evaluate_block(PairBlock<Law>& b, int count, const typename Law::Params& pa
   double* __restrict rx = b.rx.data(), * __restrict ry = b.ry.data(), * __restrict rz = b.rz.data();
   const std::uint32_t* __restrict kind = b.pair_kind.data();
   (void)table, (void)kind; // laws per material only
+  const R dt_r = static_cast<R>(dt);
   // The law's loop: checked by scripts/check-vectorised (in CI), as it
   // silently stopped vectorising twice.
 #pragma GCC ivdep
   for (int c = 0; c < count; ++c) {
-    const double r = std::sqrt(rsq[c]);
-    const double rinv = 1.0 / r;
-    ContactGeom g;
-    g.nx = dx[c] * rinv;
-    g.ny = dy[c] * rinv;
-    g.nz = dz[c] * rinv;
-    g.delta = sum_r[c] - r;
-    g.vn = vrx[c] * g.nx + vry[c] * g.ny + vrz[c] * g.nz;
-    g.m_eff = 1.0 / ims[c];
-    g.dt = dt;
+    const R r = std::sqrt(static_cast<R>(rsq[c]));
+    const R rinv = R(1) / r;
+    BasicContactGeom<R> g;
+    g.nx = static_cast<R>(dx[c]) * rinv;
+    g.ny = static_cast<R>(dy[c]) * rinv;
+    g.nz = static_cast<R>(dz[c]) * rinv;
+    if constexpr (std::is_same_v<R, double>)
+      g.delta = sum_r[c] - r;
+    else
+      g.delta = static_cast<R>(sum_r[c] * sum_r[c] - rsq[c]) / (static_cast<R>(sum_r[c]) + r);
+    const R ux = static_cast<R>(vrx[c]), uy = static_cast<R>(vry[c]), uz = static_cast<R>(vrz[c]);
+    g.vn = ux * g.nx + uy * g.ny + uz * g.nz;
+    g.m_eff = R(1) / static_cast<R>(ims[c]);
+    g.dt = dt_r;
     if constexpr (Law::has_tangential) {
       // Surface velocity of lo relative to hi at the contact point:
       // v_rel - v_n n + n x (R_lo w_lo + R_hi w_hi) (both radii, not the lever arms).
-      g.vtx = vrx[c] - g.vn * g.nx + (g.ny * sz[c] - g.nz * sy[c]);
-      g.vty = vry[c] - g.vn * g.ny + (g.nz * sx[c] - g.nx * sz[c]);
-      g.vtz = vrz[c] - g.vn * g.nz + (g.nx * sy[c] - g.ny * sx[c]);
+      const R ax = static_cast<R>(sx[c]), ay = static_cast<R>(sy[c]), az = static_cast<R>(sz[c]);
+      g.vtx = ux - g.vn * g.nx + (g.ny * az - g.nz * ay);
+      g.vty = uy - g.vn * g.ny + (g.nz * ax - g.nx * az);
+      g.vtz = uz - g.vn * g.nz + (g.nx * ay - g.ny * ax);
     }
-    if constexpr (Law::needs_r_eff) g.r_eff = rlo[c] * rhi[c] / (rlo[c] + rhi[c]);
+    if constexpr (Law::needs_r_eff) {
+      const R a = static_cast<R>(rlo[c]), e = static_cast<R>(rhi[c]);
+      g.r_eff = a * e / (a + e);
+    }
     if constexpr (Law::has_rolling) {
-      g.wrx = wrx[c];
-      g.wry = wry[c];
-      g.wrz = wrz[c];
-      g.inv_inertia_sum = iis[c];
+      g.wrx = static_cast<R>(wrx[c]);
+      g.wry = static_cast<R>(wry[c]);
+      g.wrz = static_cast<R>(wrz[c]);
+      g.inv_inertia_sum = static_cast<R>(iis[c]);
     }
-    double h[H > 0 ? H : 1];
+    R h[H > 0 ? H : 1];
     for (int q = 0; q < H; ++q)
-      h[q] = hist[q][c];
-    ContactForce f;
+      h[q] = static_cast<R>(hist[q][c]);
+    BasicContactForce<R> f;
     if constexpr (PerPair)
       Law::evaluate(g, table[kind[c]], h, f);
     else

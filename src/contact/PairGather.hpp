@@ -22,10 +22,12 @@
 namespace hf {
 
 // Contact c of the block, one at a time: its lo, hi and entry are set.
-template <class Law, bool Periodic>
+// Hist: the pass's history storage, double, or float in mixed precision
+// (docs/precision.md); the lanes are double either way.
+template <class Law, bool Periodic, class Hist>
 inline void gather_contact(const GrainPos* __restrict pos, const GrainMotion* __restrict motion,
                            const PairList& pl, double lx, double ly, int c,
-                           const double* __restrict history, const PairLanes<Law>& b) {
+                           const Hist* __restrict history, const PairLanes<Law>& b) {
   constexpr int H = Law::history_size;
   const std::uint32_t k = b.entry[c], i = b.lo[c], j = b.hi[c];
   const GrainPos& pi = pos[i];
@@ -94,10 +96,10 @@ inline ContactRecords contact_records(const GrainPos* __restrict pos,
 // Contacts c .. c+3 of the block, four at a time (a law without a rolling
 // role). Every lane's lo, hi and entry must name a grain and a pair, also past
 // the block's count; the lanes are written up to c+3.
-template <class Law, bool Periodic>
+template <class Law, bool Periodic, class Hist>
 inline void gather_four(const GrainPos* __restrict pos, const GrainMotion* __restrict motion,
                         const PairList& pl, double lx, double ly, int c,
-                        const double* __restrict history, const PairLanes<Law>& b) {
+                        const Hist* __restrict history, const PairLanes<Law>& b) {
   static_assert(!Law::has_rolling, "the four-wide gather has no rolling lanes");
   constexpr int H = Law::history_size;
   constexpr bool T = Law::has_tangential;

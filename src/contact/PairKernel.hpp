@@ -49,10 +49,10 @@ struct PairKernel {
   }
 
   // Contacts c .. c + 3 gathered into the block's lanes (four_wide laws).
-  template <class Law, bool Periodic>
+  template <class Law, bool Periodic, class Hist>
   static void gather(const GrainPos* __restrict pos, const GrainMotion* __restrict motion,
                      const PairList& pl, double lx, double ly, int c,
-                     const double* __restrict history, const PairLanes<Law>& lanes) {
+                     const Hist* __restrict history, const PairLanes<Law>& lanes) {
 #if defined(HF_SIMD4)
     gather_four<Law, Periodic>(pos, motion, pl, lx, ly, c, history, lanes);
 #else

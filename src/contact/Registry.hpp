@@ -20,6 +20,9 @@ struct ContactChoice {
   std::string damping = "restitution";
   std::string tangential = "none";
   std::string rolling = "none";
+  // The pair pass's law in float over double positions and sums
+  // ([numerics] precision = "mixed"; docs/precision.md).
+  bool mixed_precision = false;
 };
 
 // Every registered model of a role, in registration order.

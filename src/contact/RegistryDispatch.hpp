@@ -28,12 +28,14 @@ template <class N, class M> constexpr bool works() {
   return (model_info<M>().works_with & N::kind) != 0;
 }
 
-template <class Law> PassPtr with_geometry(const ContactInputs& in, bool periodic, bool walls) {
+template <class Law>
+PassPtr with_geometry(const ContactInputs& in, bool periodic, bool walls, bool mixed) {
   auto p = Law::make_table(in);
-  if (periodic && walls) return std::make_unique<ContactForcePass<Law, true, true>>(std::move(p));
-  if (periodic) return std::make_unique<ContactForcePass<Law, true, false>>(std::move(p));
-  if (walls) return std::make_unique<ContactForcePass<Law, false, true>>(std::move(p));
-  return std::make_unique<ContactForcePass<Law, false, false>>(std::move(p));
+  if (periodic && walls)
+    return std::make_unique<ContactForcePass<Law, true, true>>(std::move(p), mixed);
+  if (periodic) return std::make_unique<ContactForcePass<Law, true, false>>(std::move(p), mixed);
+  if (walls) return std::make_unique<ContactForcePass<Law, false, true>>(std::move(p), mixed);
+  return std::make_unique<ContactForcePass<Law, false, false>>(std::move(p), mixed);
 }
 
 template <class Normal, class Tangential, class Damping, class RollingList>
@@ -44,7 +46,7 @@ PassPtr with_rolling(const ContactChoice& c, const ContactInputs& in, bool perio
     } else {
       if (c.rolling != Rolling::name) return nullptr;
       using Law = ContactLaw<Normal, Damping, Tangential, Rolling>;
-      return with_geometry<Law>(in, periodic, walls);
+      return with_geometry<Law>(in, periodic, walls, c.mixed_precision);
     }
   });
 }

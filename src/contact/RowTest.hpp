@@ -47,8 +47,9 @@ struct RowTestOut {
   std::uint32_t* lo;    // its row
   std::uint32_t* slot;  // its buffer slot, or in_group
   std::uint8_t* touching;
-  double* history; // H per pair
-  double* buffer;  // B per cross-group pair
+  double* history;  // H per pair, or null when the history is float:
+  float* history_f; // H per pair in mixed precision (docs/precision.md)
+  double* buffer;   // B per cross-group pair
 };
 
 // Which row each pair of the list is in, for the four-wide test that runs
@@ -100,7 +101,7 @@ inline PairOffset pair_offset(const GrainPos& gi, const GrainPos& gj, const Pair
   return {dx, dy, gi.z - gj.z};
 }
 
-// Pair k's contact just broke: it forgets its history (H doubles) and zeroes
+// Pair k's contact just broke: it forgets its history (H numbers) and zeroes
 // its buffer slot (B doubles), if it has one.
 template <int B, int H>
 inline void forget_contact(const RowTestOut& out, std::uint32_t k, std::uint32_t slot,
@@ -108,8 +109,12 @@ inline void forget_contact(const RowTestOut& out, std::uint32_t k, std::uint32_t
   if (slot != in_group)
     for (int q = 0; q < B; ++q)
       out.buffer[std::size_t(slot) * B + q] = 0.0;
+  // A contact breaks once in many steps: the branch is off the hot path.
   for (int q = 0; q < H; ++q)
-    out.history[std::size_t(k) * H + q] = 0.0;
+    if (out.history)
+      out.history[std::size_t(k) * H + q] = 0.0;
+    else
+      out.history_f[std::size_t(k) * H + q] = 0.0f;
 }
 
 // The pairs k + l of a chunk whose bit l is set in `broke` just broke;

@@ -253,6 +253,15 @@ void read_materials(TomlReader& top, SceneSpec& s) {
   }
 }
 
+// [numerics]: the pair law's arithmetic (docs/precision.md).
+void read_numerics(TomlReader& top, SceneSpec& s) {
+  if (auto nm = top.table("numerics")) {
+    s.contact.choice.mixed_precision =
+        nm->string_or("precision", "double", {"double", "mixed"}) == "mixed";
+    nm->finish();
+  }
+}
+
 // [neighbor] and [domain] (the periodic axes).
 void read_neighbor_and_domain(TomlReader& top, SceneSpec& s) {
   if (auto nb = top.table("neighbor")) {
@@ -423,6 +432,7 @@ SceneSpec load_scene_text(const std::string& text, const std::string& path,
   read_contact(*contact, s);
   require_material_keys(top, s);
   read_neighbor_and_domain(top, s);
+  read_numerics(top, s);
   read_walls_and_particles(top, s);
   read_channel(top, s);
   if (s.particles.empty() && s.fills.empty() && !s.hopper)

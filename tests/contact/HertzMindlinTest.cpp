@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -91,6 +92,28 @@ TEST(HertzMindlin, HeadOnImpactHasJohnsonsContactTimeAndLargestOverlap) {
   EXPECT_NEAR(i.max_overlap / delta_max, 1.0, 1e-4);
   EXPECT_NEAR(i.duration / t_c, 1.0, 1e-3); // 2000 steps per t_c
   EXPECT_NEAR(i.restitution, 1.0, 1e-4);
+}
+
+// The law in float ([numerics] precision = "mixed", docs/precision.md): each
+// step's force is within a few float roundings (u = 2^-24) of double's, and
+// the overlap keeps float's relative precision however small it is (it is
+// formed from S^2 - r^2 in double), so the impact's largest overlap and e stay
+// within 20 u of double's over its 2000 steps, and Johnson's values within
+// the double test's bounds. An overlap R_lo + R_hi - r formed in float would
+// miss by about u (2R / delta_max) = 7e-6 here.
+TEST(HertzMindlin, TheFloatLawKeepsTheHeadOnImpactWithinFloatRoundingOfDouble) {
+  constexpr double u = 0x1p-24;
+  for (double e : {1.0, 0.6}) {
+    const Impact d = collide(head_on(1.0, e), 1.0);
+    const Impact m = collide(head_on(1.0, e) + "[numerics]\nprecision = \"mixed\"\n", 1.0);
+    std::printf("e = %g: float law against double: overlap %.2e, duration %.2e, e %.2e\n", e,
+                m.max_overlap / d.max_overlap - 1, m.duration / d.duration - 1,
+                m.restitution / d.restitution - 1);
+    EXPECT_NEAR(m.max_overlap / d.max_overlap, 1.0, 20 * u) << "e = " << e;
+    EXPECT_NEAR(m.restitution / d.restitution, 1.0, 20 * u) << "e = " << e;
+    EXPECT_NEAR(m.duration / d.duration, 1.0, 20 * u) << "e = " << e;
+    EXPECT_NE(m.max_overlap, d.max_overlap) << "the precision was not switched";
+  }
 }
 
 TEST(HertzMindlin, TsujiDampingGivesTheRestitutionAskedAtAnySpeed) {

@@ -21,13 +21,16 @@ void run_ok(const std::string& args) {
 }
 
 // Runs 2N steps in one go and N + resume + N, and compares the final states.
-void expect_resume_is_exact(const std::string& scene, int n) {
-  const std::string whole = "/tmp/hf_ckpt_whole_" + scene, split = "/tmp/hf_ckpt_split_" + scene;
+// `sets`: --set options for both runs (the resume takes them from the checkpoint).
+void expect_resume_is_exact(const std::string& scene, int n, const std::string& sets = "",
+                            const std::string& tag = "") {
+  const std::string whole = "/tmp/hf_ckpt_whole_" + scene + tag,
+                    split = "/tmp/hf_ckpt_split_" + scene + tag;
   std::filesystem::remove_all(whole);
   std::filesystem::remove_all(split);
   const std::string file = test::scene_path(scene);
-  run_ok("run " + file + " --out " + whole + " --steps " + std::to_string(2 * n));
-  run_ok("run " + file + " --out " + split + " --steps " + std::to_string(n));
+  run_ok("run " + file + " --out " + whole + " --steps " + std::to_string(2 * n) + sets);
+  run_ok("run " + file + " --out " + split + " --steps " + std::to_string(n) + sets);
   const std::string half = summary(split)["state_sha256"];
   run_ok("run --resume " + split + " --steps " + std::to_string(2 * n));
   const auto a = summary(whole), b = summary(split);
@@ -63,6 +66,14 @@ TEST(Checkpoint, ResumeIsBitIdenticalWithHopperOutletAndRoughBase) {
 TEST(Checkpoint, ResumeIsBitIdenticalWithTangentialAndRollingHistory) {
   // settle_box: Cundall-Strack springs on pairs and walls, mid-pour.
   expect_resume_is_exact("settle_box", 6000);
+}
+
+TEST(Checkpoint, ResumeIsBitIdenticalInMixedPrecision) {
+  // The float history goes to the checkpoint in double and comes back exactly
+  // (docs/precision.md): the springs on pairs and walls, and rolling springs.
+  expect_resume_is_exact("settle_box", 6000,
+                         " --set numerics.precision=mixed --set contact.rolling=spring_dashpot",
+                         "_mixed");
 }
 
 TEST(Checkpoint, TruncatedFileIsRefused) {

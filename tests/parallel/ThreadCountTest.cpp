@@ -68,3 +68,30 @@ TEST(ThreadCount, ChangingTheThreadCountBetweenStepsChangesNoBit) {
 }
 
 } // namespace hf
+
+namespace hf {
+
+// [numerics] precision = "mixed" (docs/precision.md): the float law runs the
+// same IEEE operations in every lane, and the sums keep their one order, so
+// the thread count changes no bit there either. The settle box with rolling
+// (tangential spring and rolling spring in float), then the channel (its
+// law, hopper and outlet).
+TEST(ThreadCount, MixedPrecisionIsBitIdenticalForOneAndTwoThreads) {
+  const std::vector<std::string> rolling{"contact.rolling=spring_dashpot",
+                                         "numerics.precision=mixed"};
+  const auto one = test::run("settle_box", rolling, 1, 20000);
+  const auto two = test::run("settle_box", rolling, 2, 20000);
+  EXPECT_GT(one["neighbor_rebuilds"].get<int>(), 10);
+  EXPECT_EQ(one["state_sha256"], two["state_sha256"]);
+  EXPECT_NE(one["state_sha256"],
+            test::run("settle_box", {"contact.rolling=spring_dashpot"}, 1, 20000)["state_sha256"])
+      << "the precision was not switched";
+  const std::vector<std::string> channel{"time.duration=0.3", "numerics.precision=mixed"};
+  const auto c1 = test::run("ssh_quick", channel, 1);
+  const auto c2 = test::run("ssh_quick", channel, 2);
+  EXPECT_GT(c1["particles"].get<int>(), 1024) << "too few grains to run on two threads";
+  EXPECT_EQ(c1["state_sha256"], c2["state_sha256"]);
+  EXPECT_NE(c1["state_sha256"], test::run("ssh_quick", {"time.duration=0.3"}, 1)["state_sha256"]);
+}
+
+} // namespace hf

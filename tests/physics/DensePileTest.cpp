@@ -4,7 +4,9 @@
 // 1.5e5 steps; DensePile.Settles continues until it is settled and saves its
 // state; DensePile.AtRestFirstHalf continues from it for 1e5 steps and saves
 // its state and energies; DensePile.AtRestSecondHalf runs the other 1e5 steps
-// and judges the whole 2e5. All run on 2 threads (PROCESSORS 2 in
+// and judges the whole 2e5; DensePile.MixedAtRestFirstHalf and SecondHalf run
+// the same 2e5 steps from the settled pile with the pair law in float
+// ([numerics] precision = "mixed"). All run on 2 threads (PROCESSORS 2 in
 // tests/CMakeLists.txt), or on one while another process keeps a core busy
 // (core/CoreShare, as `heapflow run` does): 2 spinning threads beside a busy
 // process run 3-4 times slower than alone, past the tests' timeouts.
@@ -137,44 +139,67 @@ void stay_at_rest(Simulation& sim, std::int64_t steps, std::vector<double>& ke) 
   }
 }
 
-TEST(DensePile, AtRestFirstHalf) {
+// One precision's 2e5 steps at rest from the settled pile: the law in double,
+// or in float ([numerics] precision = "mixed", docs/precision.md), which must
+// keep the pile at rest under the same bounds.
+struct AtRest {
+  const char* precision;
+  const char* half_state; // after the first 1e5 steps
+  const char* half_series;
+};
+constexpr AtRest kDouble{"double", kHalfState, kHalfSeries};
+constexpr AtRest kMixed{"mixed", "/tmp/hf_dense_pile_half_mixed.state",
+                        "/tmp/hf_dense_pile_half_mixed.ke"};
+
+// The pile resumed from a saved state, in the run's precision.
+BuiltScene resumed_pile(const char* state, const AtRest& run) {
+  SceneSpec spec =
+      load_scene(std::string(HEAPFLOW_SOURCE_DIR) + "/tests/scenes/hard/dense_pile.toml",
+                 {std::string("numerics.precision=") + run.precision});
+  BuiltScene b = build(spec);
+  std::ifstream in(state, std::ios::binary);
+  b.sim->read_state(in);
+  return b;
+}
+
+void at_rest_first_half(const AtRest& run) {
   omp_set_num_threads(2);
   ASSERT_TRUE(std::filesystem::exists(kState)) << "DensePile.Settles must run first";
-  BuiltScene b = resumed_pile(kState);
+  BuiltScene b = resumed_pile(kState, run);
   Simulation& sim = *b.sim;
   const std::int64_t start = sim.step_count();
   std::vector<double> ke{kinetic(sim.particles())};
   stay_at_rest(sim, kAtRestSteps / 2, ke);
-  ASSERT_FALSE(HasFatalFailure());
-  std::ofstream state(kHalfState, std::ios::binary);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  std::ofstream state(run.half_state, std::ios::binary);
   sim.write_state(state);
-  std::FILE* series = std::fopen(kHalfSeries, "w");
+  std::FILE* series = std::fopen(run.half_series, "w");
   ASSERT_NE(series, nullptr);
   std::fprintf(series, "%lld\n", static_cast<long long>(start));
   for (double k : ke)
     std::fprintf(series, "%.17g\n", k); // exact round trip of a double
   ASSERT_EQ(std::fclose(series), 0);
   ASSERT_TRUE(state.good());
-  std::printf("dense pile at rest, steps %lld to %lld: largest kinetic energy %.3e J\n",
-              static_cast<long long>(start), static_cast<long long>(sim.step_count()),
-              *std::max_element(ke.begin(), ke.end()));
+  std::printf("dense pile at rest (%s), steps %lld to %lld: largest kinetic energy %.3e J\n",
+              run.precision, static_cast<long long>(start),
+              static_cast<long long>(sim.step_count()), *std::max_element(ke.begin(), ke.end()));
 }
 
-TEST(DensePile, AtRestSecondHalf) {
+void at_rest_second_half(const AtRest& run) {
   omp_set_num_threads(2);
-  ASSERT_TRUE(std::filesystem::exists(kHalfState)) << "DensePile.AtRestFirstHalf must run first";
-  BuiltScene b = resumed_pile(kHalfState);
+  ASSERT_TRUE(std::filesystem::exists(run.half_state)) << "the first half must run first";
+  BuiltScene b = resumed_pile(run.half_state, run);
   Simulation& sim = *b.sim;
-  std::ifstream series(kHalfSeries);
+  std::ifstream series(run.half_series);
   long long start = 0;
   series >> start;
   std::vector<double> ke;
   for (double k; series >> k;)
     ke.push_back(k);
-  ASSERT_EQ(ke.size(), std::size_t(kAtRestSteps / 2 / kCheckEvery + 1)) << kHalfSeries;
+  ASSERT_EQ(ke.size(), std::size_t(kAtRestSteps / 2 / kCheckEvery + 1)) << run.half_series;
   ASSERT_EQ(sim.step_count(), start + kAtRestSteps / 2);
   stay_at_rest(sim, kAtRestSteps / 2, ke);
-  ASSERT_FALSE(HasFatalFailure());
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
   EXPECT_EQ(sim.step_count(), start + kAtRestSteps);
   // Over the whole 2e5 steps: the energy does not grow.
   const std::size_t tenth = ke.size() / 10;
@@ -190,10 +215,23 @@ TEST(DensePile, AtRestSecondHalf) {
   for (std::size_t k = 0; k < ke.size(); k += 10)
     std::printf(" %.2e", ke[k]);
   std::printf("\n");
-  std::printf("dense pile at rest for %lld steps: kinetic energy %.3e J at the start, mean %.3e J "
-              "over the first tenth, %.3e J over the last, largest %.3e J\n",
-              static_cast<long long>(kAtRestSteps), ke.front(), first, last,
+  std::printf("dense pile at rest (%s) for %lld steps: kinetic energy %.3e J at the start, mean "
+              "%.3e J over the first tenth, %.3e J over the last, largest %.3e J\n",
+              run.precision, static_cast<long long>(kAtRestSteps), ke.front(), first, last,
               *std::max_element(ke.begin(), ke.end()));
+}
+
+TEST(DensePile, AtRestFirstHalf) {
+  at_rest_first_half(kDouble);
+}
+TEST(DensePile, AtRestSecondHalf) {
+  at_rest_second_half(kDouble);
+}
+TEST(DensePile, MixedAtRestFirstHalf) {
+  at_rest_first_half(kMixed);
+}
+TEST(DensePile, MixedAtRestSecondHalf) {
+  at_rest_second_half(kMixed);
 }
 
 } // namespace

@@ -28,8 +28,8 @@ struct Impact {
 
 // Steps the scene and follows the free grain (the last particle) against a
 // surface at height `surface`: the floor (z = 0) or the frozen grain's top.
-Impact follow(const std::string& scene, double surface) {
-  auto built = test::build_scene(kHard + scene);
+Impact follow(const std::string& scene, double surface, const std::vector<std::string>& sets = {}) {
+  auto built = test::build_scene(kHard + scene, sets);
   Simulation& sim = *built.sim;
   const std::size_t steps = static_cast<std::size_t>(built.derived.steps);
   Impact out;
@@ -61,12 +61,17 @@ TEST(HardCase, ImpactOnAFrozenGrainAtTenTimesTheTypicalSpeed) {
   const double m = 4.0 / 3.0 * std::numbers::pi * std::pow(0.004, 3) * 2500;
   const double bound = analytic_max_overlap(18.0, 4e4, m, 0.4);
   // The frozen grain's top is at z = 0.004; the free grain touches it at z = 0.008.
-  const Impact r = follow("fast_frozen_impact", 0.004);
-  std::printf("frozen grain: largest overlap %.4g m (analytic %.4g m), rebound %.3g m/s\n",
-              r.max_overlap, bound, r.final_vz);
-  EXPECT_NEAR(r.max_overlap / bound, 1.0, 0.02);
-  EXPECT_GT(r.final_z, 0.008);
-  EXPECT_NEAR(r.final_vz / 18.0, 0.4, 0.01);
+  // A pair contact, so also with the law in float ([numerics] precision =
+  // "mixed", docs/precision.md): the same bounds, which are the method's.
+  for (const char* precision : {"double", "mixed"}) {
+    const Impact r =
+        follow("fast_frozen_impact", 0.004, {std::string("numerics.precision=") + precision});
+    std::printf("frozen grain (%s): largest overlap %.4g m (analytic %.4g m), rebound %.3g m/s\n",
+                precision, r.max_overlap, bound, r.final_vz);
+    EXPECT_NEAR(r.max_overlap / bound, 1.0, 0.02) << precision;
+    EXPECT_GT(r.final_z, 0.008) << precision;
+    EXPECT_NEAR(r.final_vz / 18.0, 0.4, 0.01) << precision;
+  }
 }
 
 } // namespace hf
@@ -112,9 +117,14 @@ double mechanical_energy(const Simulation& sim) {
 } // namespace
 
 TEST(HardCase, WedgedGrainUnderAPileGainsNoEnergy) {
-  for (const char* law : {"linear_history", "linear_nohistory"}) {
-    auto built =
-        test::build_scene(kHard + "wedged_grain", {std::string("contact.tangential=") + law});
+  // Both laws, and the history law also with its pair contacts in float
+  // ([numerics] precision = "mixed", docs/precision.md), under the same bounds.
+  for (const char* run : {"linear_history", "linear_nohistory", "linear_history mixed"}) {
+    const std::string law = std::string(run).substr(0, std::string(run).find(' '));
+    const bool mixed = std::string(run).find("mixed") != std::string::npos;
+    auto built = test::build_scene(
+        kHard + "wedged_grain", {"contact.tangential=" + law, std::string("numerics.precision=") +
+                                                                  (mixed ? "mixed" : "double")});
     Simulation& sim = *built.sim;
     const double e0 = mechanical_energy(sim);
     // The grains start at rest, so e0 is the most they can ever have; the
@@ -154,18 +164,18 @@ TEST(HardCase, WedgedGrainUnderAPileGainsNoEnergy) {
       if (arrival < 0) worst_local = std::max(worst_local, wedged_energy() - wedged0);
     }
     std::printf("%s: wedged grain alone until t = %.4f s: largest gain %.3g J (allowed %.3g J)\n",
-                law, arrival, worst_local, allowed_local);
-    EXPECT_GT(arrival, 0.01) << law << ": the pile must reach it, and only after a while";
-    EXPECT_LE(worst_local, allowed_local) << law;
+                run, arrival, worst_local, allowed_local);
+    EXPECT_GT(arrival, 0.01) << run << ": the pile must reach it, and only after a while";
+    EXPECT_LE(worst_local, allowed_local) << run;
     const std::int64_t w = s.index_of(0);
     const double v = std::sqrt(s.vx[w] * s.vx[w] + s.vy[w] * s.vy[w] + s.vz[w] * s.vz[w]);
     std::printf("%s: E0 = %.6g J, largest gain %.3g J, wedged grain at %.3g m/s, y - r = %.3g m\n",
-                law, e0, worst_gain, v, s.y[w] - s.radius[w]);
+                run, e0, worst_gain, v, s.y[w] - s.radius[w]);
     // While the pile falls freely, velocity Verlet keeps the sum exact up to
     // rounding: allow 1e-9 of it, far above rounding and far below any gain.
-    EXPECT_LE(worst_gain, 1e-9 * e0) << law;
-    EXPECT_LT(v, 1e-2) << law;                                  // it stays wedged, not rattling
-    EXPECT_GT(s.y[w] - s.radius[w], -0.1 * s.radius[w]) << law; // not through the wall
+    EXPECT_LE(worst_gain, 1e-9 * e0) << run;
+    EXPECT_LT(v, 1e-2) << run;                                  // it stays wedged, not rattling
+    EXPECT_GT(s.y[w] - s.radius[w], -0.1 * s.radius[w]) << run; // not through the wall
   }
 }
 } // namespace hf

@@ -29,7 +29,8 @@ struct Rows {
   std::vector<double> history, buffer;
   std::vector<std::uint32_t> entry, lo, slot;
   RowTestOut out() {
-    return {entry.data(), lo.data(), slot.data(), touching.data(), history.data(), buffer.data()};
+    return {entry.data(),   lo.data(), slot.data(),  touching.data(),
+            history.data(), nullptr,   buffer.data()};
   }
 };
 
@@ -180,8 +181,8 @@ template <bool Periodic> void compare_on_random_rows(RunFn fn, int capacity) {
   std::vector<std::int32_t> group_before;
   rows.index(b.pl, {0, 37}, group_before);
   std::vector<std::uint32_t> entry(std::size_t(capacity) + kRowTestPad), lo(entry), slot(entry);
-  const RowTestOut block{entry.data(),      lo.data(),        slot.data(),
-                         b.touching.data(), b.history.data(), b.buffer.data()};
+  const RowTestOut block{entry.data(),     lo.data(), slot.data(),    b.touching.data(),
+                         b.history.data(), nullptr,   b.buffer.data()};
   std::uint32_t k = b.pl.row_start[37];
   std::int32_t r = group_before[1];
   int flushes = 0;

@@ -19,7 +19,9 @@ struct DampingMassScaled {
     double gamma_n; // [1/s]
   };
   template <class Normal> static Params make(const ContactInputs& in) { return {in["gamma_n"]}; }
-  static double coefficient(const ContactGeom& g, const Params& p) { return p.gamma_n * g.m_eff; }
+  template <class R> static R coefficient(const BasicContactGeom<R>& g, const Params& p) {
+    return R(p.gamma_n) * g.m_eff;
+  }
 };
 HF_CONTACT_MODEL(DampingMassScaled);
 

@@ -31,8 +31,8 @@ struct DampingRestitution {
   static std::pair<const char*, double> derived(const Params& p) {
     return {"damping_ratio", p.zeta};
   }
-  static double coefficient(const ContactGeom& g, const Params& p) {
-    return p.two_zeta_sqrt_kn * std::sqrt(g.m_eff);
+  template <class R> static R coefficient(const BasicContactGeom<R>& g, const Params& p) {
+    return R(p.two_zeta_sqrt_kn) * std::sqrt(g.m_eff);
   }
 };
 HF_CONTACT_MODEL(DampingRestitution);

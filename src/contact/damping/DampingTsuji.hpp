@@ -31,8 +31,8 @@ struct DampingTsuji {
     const double alpha = Normal::damping_from_restitution(in["restitution"]);
     return {alpha * std::sqrt(Normal::make(in).four_thirds_e_star), alpha};
   }
-  static double coefficient(const ContactGeom& g, const Params& p) {
-    return p.alpha_sqrt_k * std::sqrt(g.m_eff * std::sqrt(g.r_eff * g.delta));
+  template <class R> static R coefficient(const BasicContactGeom<R>& g, const Params& p) {
+    return R(p.alpha_sqrt_k) * std::sqrt(g.m_eff * std::sqrt(g.r_eff * g.delta));
   }
   static std::pair<const char*, double> derived(const Params& p) {
     return {"tsuji_alpha", p.alpha};

@@ -41,8 +41,8 @@ struct NormalHertz {
                                  (1.0 - nu_j * nu_j) / in.partner("youngs_modulus")); // [Pa]
     return {4.0 / 3.0 * e_star, in["impact_speed"]};
   }
-  static double spring(const ContactGeom& g, const Params& p) {
-    return p.four_thirds_e_star * std::sqrt(g.r_eff * g.delta) * g.delta;
+  template <class R> static R spring(const BasicContactGeom<R>& g, const Params& p) {
+    return R(p.four_thirds_e_star) * std::sqrt(g.r_eff * g.delta) * g.delta;
   }
   // (8/15) E* sqrt(R*) delta^(5/2) = (2/5) F_n delta [J].
   static double energy(const Params& p, double delta, double r_eff) {

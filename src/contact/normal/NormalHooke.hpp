@@ -23,7 +23,9 @@ struct NormalHooke {
     double k_n; // normal stiffness [N/m]
   };
   static Params make(const ContactInputs& in) { return {in["k_n"]}; }
-  static double spring(const ContactGeom& g, const Params& p) { return p.k_n * g.delta; }
+  template <class R> static R spring(const BasicContactGeom<R>& g, const Params& p) {
+    return R(p.k_n) * g.delta;
+  }
   // Elastic energy stored in the spring, k_n delta^2 / 2 [J].
   static double energy(const Params& p, double delta, double) {
     return 0.5 * p.k_n * delta * delta;

@@ -33,13 +33,13 @@ struct RollingConstantTorque {
     double mu_r; // rolling friction coefficient [-]
   };
   template <class Normal> static Params make(const ContactInputs& in) { return {in["mu_rolling"]}; }
-  static void torque(const ContactGeom& g, const Params& p, double fn, double*, double& rx,
-                     double& ry, double& rz) {
-    const double w = std::sqrt(g.wrx * g.wrx + g.wry * g.wry + g.wrz * g.wrz); // [rad/s]
-    const double coulomb = p.mu_r * g.r_eff * std::max(fn, 0.0);               // [N m]
-    const double stop = w / (g.dt * g.inv_inertia_sum);                        // [N m]
-    const double m = std::min(coulomb, stop);
-    const double s = w > 0 ? -m / w : 0.0;
+  template <class R>
+  static void torque(const BasicContactGeom<R>& g, const Params& p, R fn, R*, R& rx, R& ry, R& rz) {
+    const R w = std::sqrt(g.wrx * g.wrx + g.wry * g.wry + g.wrz * g.wrz); // [rad/s]
+    const R coulomb = R(p.mu_r) * g.r_eff * std::max(fn, R(0));           // [N m]
+    const R stop = w / (g.dt * g.inv_inertia_sum);                        // [N m]
+    const R m = std::min(coulomb, stop);
+    const R s = w > 0 ? -m / w : R(0);
     rx = s * g.wrx;
     ry = s * g.wry;
     rz = s * g.wrz;

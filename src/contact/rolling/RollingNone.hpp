@@ -17,8 +17,8 @@ struct RollingNone {
   static constexpr std::array<ParamDecl, 0> params{};
   struct Params {};
   template <class Normal> static Params make(const ContactInputs&) { return {}; }
-  static void torque(const ContactGeom&, const Params&, double, double*, double&, double&,
-                     double&) {}
+  template <class R>
+  static void torque(const BasicContactGeom<R>&, const Params&, R, R*, R&, R&, R&) {}
 };
 HF_CONTACT_MODEL(RollingNone);
 

@@ -48,24 +48,25 @@ struct RollingSpringDashpot {
     const double mu_r = in["mu_rolling"];
     return {mu_r, 2.25 * in["k_n"] * mu_r * mu_r, in["rolling_damping_ratio"]};
   }
-  static void torque(const ContactGeom& g, const Params& p, double fn, double* m_k, double& rx,
-                     double& ry, double& rz) {
-    const double k_r = p.k_r_per_r2 * g.r_eff * g.r_eff; // [N m/rad]
+  template <class R>
+  static void torque(const BasicContactGeom<R>& g, const Params& p, R fn, R* m_k, R& rx, R& ry,
+                     R& rz) {
+    const R k_r = R(p.k_r_per_r2) * g.r_eff * g.r_eff; // [N m/rad]
     m_k[0] -= k_r * g.wrx * g.dt;
     m_k[1] -= k_r * g.wry * g.dt;
     m_k[2] -= k_r * g.wrz * g.dt;
-    const double m_m = p.mu_r * g.r_eff * std::max(fn, 0.0); // [N m]
-    const double m2 = m_k[0] * m_k[0] + m_k[1] * m_k[1] + m_k[2] * m_k[2];
+    const R m_m = R(p.mu_r) * g.r_eff * std::max(fn, R(0)); // [N m]
+    const R m2 = m_k[0] * m_k[0] + m_k[1] * m_k[1] + m_k[2] * m_k[2];
     // Selects, not branches, so that the law vectorises.
     const bool full = m2 > m_m * m_m; // then also m2 > 0
-    const double scale = full ? m_m / std::sqrt(full ? m2 : 1.0) : 1.0;
+    const R scale = full ? m_m / std::sqrt(full ? m2 : R(1)) : R(1);
     m_k[0] *= scale;
     m_k[1] *= scale;
     m_k[2] *= scale;
     // I_r = 3.5 / inv_inertia_sum; a pair of frozen grains (no inertia) gets no dashpot.
     const bool free = g.inv_inertia_sum > 0;
-    const double c_r = p.eta_r * 2.0 * std::sqrt(k_r * 3.5 / (free ? g.inv_inertia_sum : 1.0));
-    const double c = full || !free ? 0.0 : c_r; // [N m s]
+    const R c_r = R(p.eta_r) * R(2) * std::sqrt(k_r * R(3.5) / (free ? g.inv_inertia_sum : R(1)));
+    const R c = full || !free ? R(0) : c_r; // [N m s]
     rx = m_k[0] - c * g.wrx;
     ry = m_k[1] - c * g.wry;
     rz = m_k[2] - c * g.wrz;

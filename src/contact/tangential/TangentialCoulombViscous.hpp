@@ -27,17 +27,18 @@ struct TangentialCoulombViscous {
   template <class Normal> static Params make(const ContactInputs& in) {
     return {in["mu"], in["tangential_damping_ratio"]};
   }
-  static void force(const ContactGeom& g, const Params& p, double fn, double c_n, double*,
-                    double& ftx, double& fty, double& ftz) {
-    const double c_t = p.damping_ratio * c_n; // [kg/s]
+  template <class R>
+  static void force(const BasicContactGeom<R>& g, const Params& p, R fn, R c_n, R*, R& ftx, R& fty,
+                    R& ftz) {
+    const R c_t = R(p.damping_ratio) * c_n; // [kg/s]
     ftx = -c_t * g.vtx;
     fty = -c_t * g.vty;
     ftz = -c_t * g.vtz;
-    const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-    const double cap = p.mu * std::fabs(fn);
+    const R ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    const R cap = R(p.mu) * std::fabs(fn);
     // A select, not a branch, so the law vectorises.
     const bool slip = ft2 > cap * cap;
-    const double scale = cap / std::sqrt(slip ? ft2 : 1.0);
+    const R scale = cap / std::sqrt(slip ? ft2 : R(1));
     ftx = slip ? ftx * scale : ftx;
     fty = slip ? fty * scale : fty;
     ftz = slip ? ftz * scale : ftz;

@@ -31,9 +31,11 @@ struct TangentialCundallStrack {
   template <class Normal> static Params make(const ContactInputs& in) {
     return {in["k_t_ratio"] * in["k_n"], in["mu"], in["tangential_damping_ratio"]};
   }
-  static void force(const ContactGeom& g, const Params& p, double fn, double c_n, double* xi,
-                    double& ftx, double& fty, double& ftz) {
-    capped_spring(g, p.k_t, p.damping_ratio * c_n, p.mu * std::fabs(fn), xi, ftx, fty, ftz);
+  template <class R>
+  static void force(const BasicContactGeom<R>& g, const Params& p, R fn, R c_n, R* xi, R& ftx,
+                    R& fty, R& ftz) {
+    capped_spring(g, R(p.k_t), R(p.damping_ratio) * c_n, R(p.mu) * std::fabs(fn), xi, ftx, fty,
+                  ftz);
   }
 };
 HF_CONTACT_MODEL(TangentialCundallStrack);

@@ -41,10 +41,11 @@ struct TangentialMindlin {
                (2.0 - in.partner("poisson_ratio")) / in.partner("shear_modulus")); // [Pa]
     return {8.0 * g_star, in["mu"], in["tangential_damping_ratio"]};
   }
-  static void force(const ContactGeom& g, const Params& p, double fn, double c_n, double* xi,
-                    double& ftx, double& fty, double& ftz) {
-    const double k_t = p.eight_g_star * std::sqrt(g.r_eff * g.delta); // [N/m]
-    capped_spring(g, k_t, p.damping_ratio * c_n, p.mu * std::fabs(fn), xi, ftx, fty, ftz);
+  template <class R>
+  static void force(const BasicContactGeom<R>& g, const Params& p, R fn, R c_n, R* xi, R& ftx,
+                    R& fty, R& ftz) {
+    const R k_t = R(p.eight_g_star) * std::sqrt(g.r_eff * g.delta); // [N/m]
+    capped_spring(g, k_t, R(p.damping_ratio) * c_n, R(p.mu) * std::fabs(fn), xi, ftx, fty, ftz);
   }
 };
 HF_CONTACT_MODEL(TangentialMindlin);

@@ -14,8 +14,8 @@ struct TangentialNone {
   static constexpr std::array<ParamDecl, 0> params{};
   struct Params {};
   template <class Normal> static Params make(const ContactInputs&) { return {}; }
-  static void force(const ContactGeom&, const Params&, double, double, double*, double&, double&,
-                    double&) {}
+  template <class R>
+  static void force(const BasicContactGeom<R>&, const Params&, R, R, R*, R&, R&, R&) {}
 };
 HF_CONTACT_MODEL(TangentialNone);
 
