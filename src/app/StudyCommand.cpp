@@ -24,6 +24,9 @@ struct Setting {
   std::string label;             // e.g. "t_c/dt = 20"
   std::vector<std::string> sets; // overrides
   bool reference = false;        // the finest run of its case
+  // The setting this one is compared with instead of the analytic value or
+  // the reference (its label): the same run in double, for a mixed-precision row.
+  std::string against;
 };
 
 struct Observable {
@@ -54,10 +57,28 @@ double group(const nlohmann::json& a, const char* g, const char* k) {
 void add_softening_and_skin(std::vector<Setting>& out, double k_n, double skin,
                             const std::vector<int>& factors) {
   for (int f : factors)
-    out.push_back({fmt::format("k_n / {}", f), {fmt::format("contact.k_n={}", k_n / f)}, false});
+    out.push_back(
+        {fmt::format("k_n / {}", f), {fmt::format("contact.k_n={}", k_n / f)}, false, ""});
   for (double x : {0.5, 2.0})
     out.push_back(
-        {fmt::format("skin x {}", x), {fmt::format("neighbor.skin={}", skin * x)}, false});
+        {fmt::format("skin x {}", x), {fmt::format("neighbor.skin={}", skin * x)}, false, ""});
+}
+
+// The pair law in float ([numerics] precision = "mixed", docs/precision.md)
+// at the time-step ratio of the double setting `against`, compared with it.
+Setting mixed_at(const Setting& against) {
+  Setting m{"mixed precision, " + against.label, against.sets, false, against.label};
+  m.sets.push_back("numerics.precision=mixed");
+  return m;
+}
+
+// The reference run again with another seed (grains placed otherwise): its
+// error is the spread between trajectories, which a setting's error must
+// exceed to be told from it.
+Setting another_seed(const Setting& reference) {
+  Setting s{"another seed, " + reference.label, reference.sets, false, ""};
+  s.sets.push_back("scene.seed=1001");
+  return s;
 }
 
 std::vector<Setting> dt_settings(const std::vector<int>& ratios, int reference) {
@@ -65,7 +86,8 @@ std::vector<Setting> dt_settings(const std::vector<int>& ratios, int reference) 
   for (int r : ratios) {
     Setting s{fmt::format("t_c/dt = {}", r),
               {fmt::format("time.steps_per_collision={}", r)},
-              r == reference};
+              r == reference,
+              ""};
     if (r < 10) s.sets.push_back("time.allow_coarse_dt=true");
     out.push_back(s);
   }
@@ -79,6 +101,8 @@ std::vector<Case> cases(bool quick) {
   {
     Case b{"binary_collision", find_scene("binary_collision"), {}, {}, {}, false};
     b.settings = dt_settings({10, 20, 50, 100, 200}, 0);
+    b.settings.push_back(mixed_at(b.settings[2])); // t_c/dt = 50
+    b.settings.push_back(mixed_at(b.settings[4])); // t_c/dt = 200
     b.observables = {
         {"restitution e", "", [](auto& s, auto&) { return obs(s, "restitution"); }, 0.4},
         {"contact time t_c", "s", [](auto& s, auto&) { return obs(s, "contact_duration_s"); },
@@ -104,6 +128,8 @@ std::vector<Case> cases(bool quick) {
                                     : std::vector<int>{10, 20, 50, 100, 200},
                               quick ? 100 : 200);
     add_softening_and_skin(sb.settings, 1e4, 0.00015, {4, 16, 64});
+    sb.settings.push_back(mixed_at(sb.settings[quick ? 3 : 4])); // the reference's t_c/dt
+    sb.settings.push_back(another_seed(sb.settings[quick ? 3 : 4]));
     // The bed's height only: its residual largest speed (1e-5 to 1e-3 m/s)
     // measures how far it has come to rest, not an error of the method.
     sb.observables = {
@@ -121,6 +147,8 @@ std::vector<Case> cases(bool quick) {
                     quick ? 100 : 200);
     add_softening_and_skin(q.settings, 4e3, 0.0012,
                            quick ? std::vector<int>{4, 16} : std::vector<int>{4, 16, 64});
+    q.settings.push_back(mixed_at(q.settings[quick ? 2 : 4])); // the reference's t_c/dt
+    q.settings.push_back(another_seed(q.settings[quick ? 2 : 4]));
     q.observables = {
         {"phi_inf", "deg", [](auto&, auto& a) { return group(a, "steady", "phi_inf_deg"); }, NAN},
         {"tau", "s", [](auto&, auto& a) { return group(a, "growth", "tau_s"); }, NAN},
@@ -190,6 +218,11 @@ void report_case(const Case& c, const std::vector<Done>& done, std::string& md,
   const Done* ref = nullptr;
   for (const auto& d : done)
     if (d.s->reference) ref = &d;
+  const auto named = [&](const std::string& label) -> const Done* {
+    for (const auto& d : done)
+      if (d.s->label == label) return &d;
+    return nullptr;
+  };
   md += fmt::format("\n## {}\n\n| setting | wall s | speed-up |", c.name);
   for (const auto& ob : c.observables)
     md += fmt::format(" {} | error |", ob.name + (ob.unit.empty() ? "" : " [" + ob.unit + "]"));
@@ -202,13 +235,18 @@ void report_case(const Case& c, const std::vector<Done>& done, std::string& md,
     case_curves[k] = {
         {}, {}, c.name + ": " + c.observables[k].name, colors[color++ % colors.size()], true, 2.0f};
   for (const auto& d : done) {
-    const double speedup = ref ? ref->wall / d.wall : NAN;
+    const Done* base = d.s->against.empty() ? ref : named(d.s->against);
+    // Below a second of wall time the start-up dominates: no speed-up then.
+    const double speedup = base && base->wall >= 1.0 ? base->wall / d.wall : NAN;
     md += fmt::format("| {}{} | {:.3g} | {} |", d.s->label, d.s->reference ? " *" : "", d.wall,
                       std::isfinite(speedup) ? fmt::format("{:.2f}", speedup) : "-");
     nlohmann::json row{{"case", c.name}, {"setting", d.s->label}, {"wall_s", d.wall}};
     for (std::size_t k = 0; k < c.observables.size(); ++k) {
       const auto& ob = c.observables[k];
-      const double truth = std::isfinite(ob.analytic) ? ob.analytic : ref ? ref->values[k] : NAN;
+      const double truth = !d.s->against.empty()        ? (base ? base->values[k] : NAN)
+                           : std::isfinite(ob.analytic) ? ob.analytic
+                           : ref                        ? ref->values[k]
+                                                        : NAN;
       const double err = std::abs(d.values[k] - truth) / std::abs(truth);
       const bool is_ref = d.s->reference && !std::isfinite(ob.analytic);
       md += fmt::format(" {:.6g} | {} |", d.values[k],
@@ -248,9 +286,21 @@ void draw_pareto(const std::vector<render::Curve>& curves, const std::string& pn
       lo = std::min(lo, e);
       hi = std::max(hi, e);
     }
+  // Three decades above the data hold the legend, which VTK draws opaque in
+  // the top right corner: over the data it hid every point it covered.
   if (hi > 0)
     chart.y_range = std::array<double, 2>{std::pow(10.0, std::floor(std::log10(lo))),
-                                          std::pow(10.0, std::ceil(std::log10(hi)))};
+                                          std::pow(10.0, std::ceil(std::log10(hi)) + 3)};
+  // And the x axis spans all the points, with half a decade to spare.
+  double left = 1e300, right = -1e300;
+  for (const auto& c : curves)
+    for (double x : c.x) {
+      left = std::min(left, x);
+      right = std::max(right, x);
+    }
+  if (left <= right)
+    chart.x_range =
+        std::array<double, 2>{std::floor(2 * left) / 2 - 0.5, std::ceil(2 * right) / 2 + 0.5};
   render::draw_chart(canvas, chart);
   canvas.write_png(png);
 }
@@ -265,8 +315,17 @@ nlohmann::json run_accuracy_study(const StudyOptions& o) {
                     o.quick ? "quick" : "full", o.threads > 0 ? std::to_string(o.threads) : "all");
   md += "Each case is run at every setting; the error is relative, against the analytic value "
         "where there is one and against the finest run of the case (marked *) otherwise. "
-        "Speed-up is the reference run's wall time over the setting's. heapflow offers no "
-        "cheaper numerical mode than double precision, so none is listed.\n";
+        "Speed-up is the reference run's wall time over the setting's (not given under a second, "
+        "where start-up dominates). A \"mixed "
+        "precision\" row runs the pair contacts' law in float ([numerics] precision = "
+        "\"mixed\", docs/precision.md): its error and speed-up are against the double run it "
+        "names, at the same time step, so they are what the precision alone costs and buys. "
+        "An \"another seed\" row is the reference run with its grains placed otherwise: its "
+        "error is the spread between two trajectories of the same method, and an error below "
+        "it is not one the case can resolve. Wall times of one run vary by about 10 % between "
+        "repeats on a 2-core machine (ssh_quick for 6 s at t_c/dt = 50, alternated: double 48.8 "
+        "and 52.0 s, mixed 53.6 and 48.1 s), so a speed-up between 0.9 and 1.1 is no measured "
+        "difference.\n";
   std::vector<render::Curve> curves;
   std::size_t color = 0;
   for (const Case& c : cases(o.quick))

@@ -2,7 +2,8 @@
 // `heapflow study accuracy [--quick]`: what accuracy costs in time. Sweeps
 // the time-step ratio t_c/dt, the stiffness softening (k_n / 4, 16, 64 at
 // fixed e) and the neighbour skin on three cases (the binary collision, the
-// settle box, ssh_quick), measures the wall time and the error of each
+// settle box, ssh_quick), and the precision (the pair law in float, against
+// double at the same time step), measures the wall time and the error of each
 // observable against the analytic value or the finest run, and writes
 // docs/accuracy.md (generated) with a Pareto plot (error against wall time).
 #include <nlohmann/json.hpp>
