@@ -16,7 +16,7 @@
 //
 // Usage: bench_peer_scenes --data DIR [--scene bed|incline|both|none] [--steps N]
 //                          [--warmup N] [--threads 1,2] [--profile] [--scaling]
-//                          [--label NAME]
+//                          [--label NAME] [--precision double|mixed]
 // --scaling times the bed cut to about 1e3 and 1e4 grains and tiled along x to
 // about 1e5 and 1e6 (2 threads), printing one "SCALING" line per size.
 #include "PairStats.hpp"
@@ -113,8 +113,10 @@ double reshape_bed(std::vector<Grain>& grains, double cut, int tiles) {
   return tiles > 1 ? 0.04 * tiles : 0.04;
 }
 
+// mixed: the pair law and history in float ([numerics] precision = "mixed",
+// docs/precision.md).
 std::unique_ptr<Simulation> make_scene(const std::string& scene, const std::vector<Grain>& grains,
-                                       double length_x = 0.04) {
+                                       bool mixed, double length_x = 0.04) {
   SimulationSetup setup;
   const bool incline = scene == "incline";
   for (const Grain& g : grains) {
@@ -145,6 +147,7 @@ std::unique_ptr<Simulation> make_scene(const std::string& scene, const std::vect
   ContactChoice choice;
   choice.damping = "mass_scaled";
   choice.tangential = "linear_history";
+  choice.mixed_precision = mixed;
   ContactInputs in = contact_defaults(); // k_t = 2/7 k_n, c_t = 0.5 c_n
   in.set("k_n", 1e4);
   in.set("gamma_n", 69219.84);
@@ -185,10 +188,13 @@ int main(int argc, char** argv) {
   std::int64_t steps = 20000, warmup = 1000;
   std::vector<int> thread_counts{1, 2};
   bool profile = false, scaling = false;
-  std::string label = "heapflow";
+  std::string label = "heapflow", precision = "double";
   app.add_option("--data", data_dir, "Folder with bed.data and incline_flow.data")->required();
   app.add_option("--label", label,
                  "The code's name in the RESULT lines (bench/peers tells builds apart)");
+  app.add_option("--precision", precision,
+                 "The pair law's arithmetic: double, or mixed (float law and history)")
+      ->check(CLI::IsMember({"double", "mixed"}));
   app.add_option("--scene", which, "bed, incline, both or none")
       ->check(CLI::IsMember({"bed", "incline", "both", "none"}));
   app.add_option("--steps", steps, "Timed steps")->check(CLI::PositiveNumber);
@@ -198,6 +204,7 @@ int main(int argc, char** argv) {
   app.add_flag("--scaling", scaling,
                "Time the bed at about 1e3, 1e4, 1e5 and 1e6 grains (2 threads)");
   CLI11_PARSE(app, argc, argv);
+  const bool mixed = precision == "mixed";
 
   try {
     for (const std::string scene : {"bed", "incline"}) {
@@ -206,7 +213,7 @@ int main(int argc, char** argv) {
           read_data(data_dir + (scene == "bed" ? "/bed.data" : "/incline_flow.data"));
       for (int threads : thread_counts) {
         omp_set_num_threads(threads);
-        auto sim = make_scene(scene, grains);
+        auto sim = make_scene(scene, grains, mixed);
         const std::size_t n = sim->particles().size();
         sim->step(warmup);
         const std::int64_t rebuilds_before = sim->rebuild_count();
@@ -224,7 +231,7 @@ int main(int argc, char** argv) {
       }
       if (profile) {
         omp_set_num_threads(2);
-        auto sim = make_scene(scene, grains);
+        auto sim = make_scene(scene, grains, mixed);
         sim->step(warmup);
         sim->set_profiling(true);
         const auto t0 = std::chrono::steady_clock::now();
@@ -253,7 +260,7 @@ int main(int argc, char** argv) {
         auto grains = bed;
         const double length_x = reshape_bed(grains, sz.cut, sz.tiles);
         omp_set_num_threads(2);
-        auto sim = make_scene("bed", grains, length_x);
+        auto sim = make_scene("bed", grains, mixed, length_x);
         const std::size_t n = sim->particles().size();
         // About 2e8 particle-steps per size, at least 200 steps.
         const std::int64_t k =
