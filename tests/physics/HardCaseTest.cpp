@@ -119,12 +119,16 @@ double mechanical_energy(const Simulation& sim) {
 TEST(HardCase, WedgedGrainUnderAPileGainsNoEnergy) {
   // Both laws, and the history law also with its pair contacts in float
   // ([numerics] precision = "mixed", docs/precision.md), under the same bounds.
-  for (const char* run : {"linear_history", "linear_nohistory", "linear_history mixed"}) {
-    const std::string law = std::string(run).substr(0, std::string(run).find(' '));
-    const bool mixed = std::string(run).find("mixed") != std::string::npos;
-    auto built = test::build_scene(
-        kHard + "wedged_grain", {"contact.tangential=" + law, std::string("numerics.precision=") +
-                                                                  (mixed ? "mixed" : "double")});
+  struct Run {
+    const char* law;
+    const char* precision;
+  };
+  for (const Run r : {Run{"linear_history", "double"}, Run{"linear_nohistory", "double"},
+                      Run{"linear_history", "mixed"}}) {
+    const std::string run = std::string(r.law) + " " + r.precision;
+    auto built = test::build_scene(kHard + "wedged_grain",
+                                   {std::string("contact.tangential=") + r.law,
+                                    std::string("numerics.precision=") + r.precision});
     Simulation& sim = *built.sim;
     const double e0 = mechanical_energy(sim);
     // The grains start at rest, so e0 is the most they can ever have; the
@@ -164,13 +168,13 @@ TEST(HardCase, WedgedGrainUnderAPileGainsNoEnergy) {
       if (arrival < 0) worst_local = std::max(worst_local, wedged_energy() - wedged0);
     }
     std::printf("%s: wedged grain alone until t = %.4f s: largest gain %.3g J (allowed %.3g J)\n",
-                run, arrival, worst_local, allowed_local);
+                run.c_str(), arrival, worst_local, allowed_local);
     EXPECT_GT(arrival, 0.01) << run << ": the pile must reach it, and only after a while";
     EXPECT_LE(worst_local, allowed_local) << run;
     const std::int64_t w = s.index_of(0);
     const double v = std::sqrt(s.vx[w] * s.vx[w] + s.vy[w] * s.vy[w] + s.vz[w] * s.vz[w]);
     std::printf("%s: E0 = %.6g J, largest gain %.3g J, wedged grain at %.3g m/s, y - r = %.3g m\n",
-                run, e0, worst_gain, v, s.y[w] - s.radius[w]);
+                run.c_str(), e0, worst_gain, v, s.y[w] - s.radius[w]);
     // While the pile falls freely, velocity Verlet keeps the sum exact up to
     // rounding: allow 1e-9 of it, far above rounding and far below any gain.
     EXPECT_LE(worst_gain, 1e-9 * e0) << run;
